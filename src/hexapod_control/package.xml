@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hexapod_control</name>
+  <version>0.1.0</version>
+  <description>Tripod-trot controller of paper Section 5: gait scheduler, foothold preplanning (Eq. 3), body trajectory correction (Eq. 12), cycloid swing (Eq. 13-15), centroidal balance control (Eq. 16-21) and joint PD with feed-forward torque (Eq. 22-23), as a nodelet over a ROS-free core.</description>
+  <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>hexapod_description</depend>
+  <depend>hexapod_planner</depend>
+  <depend>hexapod_perception</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hexapod_perception</name>
+  <version>0.1.0</version>
+  <description>Depth clouds + TF into an OctoMap, and the robot-centric elevation grid and height-difference (edge) map of paper Section 3.2, as nodelets over a ROS-free core.</description>
+  <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+</package>

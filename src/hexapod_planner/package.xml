@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hexapod_planner</name>
+  <version>0.1.0</version>
+  <description>The NDCI costmap (paper Eq. 1-2) and the bounded foothold optimisation of one tripod step (Eq. 9-11), as a nodelet over a ROS-free core.</description>
+  <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>hexapod_perception</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hexapod_sim</name>
+  <version>0.1.0</version>
+  <description>Bullet-physics simulator of the hexapod: builds the robot from the URDF, applies joint commands at 1 kHz, and publishes joint states, IMU, ground-truth odometry, TF, foot contacts, a ray-cast depth cloud and /clock on terrains read from files.</description>
+  <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>hexapod_description</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+</package>
