@@ -4,17 +4,39 @@
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$WS"
-rm -rf build/colcon/*/test_results
+# With HEXAPOD_COLCON_ARGS="--packages-select a b", only those packages' results are cleared and judged.
+selected=()
+if [[ ${HEXAPOD_COLCON_ARGS:-} == *--packages-select* ]]; then
+  read -r -a selected <<<"${HEXAPOD_COLCON_ARGS#*--packages-select}"
+fi
+if ((${#selected[@]})); then
+  for p in "${selected[@]}"; do rm -rf "build/colcon/$p/test_results"; done
+else
+  rm -rf build/colcon/*/test_results
+fi
 # Sequential: rostests each start their own master, and the machine has two cores.
 colcon test --merge-install --build-base build/colcon --install-base install --executor sequential \
   --event-handlers console_direct- console_cohesion+ summary+ ${HEXAPOD_COLCON_ARGS:-} || true
 echo
 echo "==================== test results ===================="
-colcon test-result --test-result-base build/colcon --verbose > build/test-results.txt 2>&1
-rc=$?
-cat build/test-results.txt
+results=$(mktemp)
+if ((${#selected[@]})); then
+  rc=0
+  for p in "${selected[@]}"; do
+    colcon test-result --test-result-base "build/colcon/$p" --verbose >>"$results" 2>&1 || rc=1
+  done
+  # one summary over the selected packages
+  awk '/^Summary:/ {t+=$2; e+=$4; f+=$6; s+=$8; next} {print} END {printf "Summary: %d tests, %d errors, %d failures, %d skipped\n", t, e, f, s}' \
+    "$results" >"$results.sum" && mv "$results.sum" "$results"
+else
+  colcon test-result --test-result-base build/colcon --verbose >"$results" 2>&1
+  rc=$?
+fi
+cat "$results"
+[[ -z ${selected[*]:-} ]] && cp "$results" build/test-results.txt
 # A runner's closing line: N passed, N failed.
-summary=$(tail -n 1 build/test-results.txt)
+summary=$(tail -n 1 "$results")
+rm -f "$results"
 tests=$(sed -nE 's/^Summary: ([0-9]+) tests, ([0-9]+) errors, ([0-9]+) failures, ([0-9]+) skipped.*/\1 \2 \3 \4/p' <<<"$summary")
 if [[ -z $tests ]]; then
   echo "no test results found"
