@@ -1,0 +1,62 @@
+// ROS-free simulated depth camera: a pinhole model ray-cast against the simulator's terrain and the
+// robot's own collision shapes (a leg in view occludes the ground, as on a real camera). Points are
+// returned in the camera optical frame (z forward, x right, y down).
+#pragma once
+
+#include <hexapod_sim/simulator.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace hexapod_sim {
+
+struct CameraConfig {
+  std::string optical_frame = "camera_depth_optical_frame";  ///< URDF link of the optical frame
+  int width = 160;                 ///< [px]
+  int height = 120;                ///< [px]
+  double hfov = 1.5184;            ///< horizontal field of view [rad] (87 deg); vfov follows from the aspect
+  double min_range = 0.1;          ///< [m] closer returns are dropped
+  double max_range = 4.0;          ///< [m] farther returns are dropped
+  /// Depth noise (along the ray's z): sigma(z) = noise_sigma0 + noise_sigma_quadratic * z^2 [m].
+  double noise_sigma0 = 0.0;
+  double noise_sigma_quadratic = 0.0;
+  double dropout_probability = 0.0;  ///< each valid pixel is dropped with this probability
+  bool see_robot = true;           ///< include the robot's own links (legs) in the scene
+  enum Backend { kEmbree, kBullet } backend = kEmbree;  ///< Embree (fast) or btCollisionWorld::rayTest
+  uint64_t seed = 1;
+};
+
+struct DepthFrame {
+  int width = 0;
+  int height = 0;
+  std::vector<float> depth;           ///< z in the optical frame [m], row-major, NaN = no return
+  std::vector<Eigen::Vector3f> points;  ///< valid points in the optical frame [m]
+};
+
+/// Pinhole intrinsics from width, height and horizontal FOV (square pixels, centred principal point).
+struct PinholeIntrinsics {
+  double fx, fy, cx, cy;
+  static PinholeIntrinsics fromConfig(const CameraConfig& c);
+};
+
+class DepthCamera {
+ public:
+  explicit DepthCamera(const CameraConfig& config);
+  ~DepthCamera();
+  /// Renders a frame of `sim`'s current state (rebuilds the terrain scene if it changed).
+  DepthFrame render(const Simulator& sim);
+  const CameraConfig& config() const { return config_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  CameraConfig config_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace hexapod_sim
