@@ -22,7 +22,7 @@ fi
 
 # PyPI C++ wheels (cmeel prefix) for libraries Debian does not ship.
 if [[ -f "$here/pip-packages.txt" ]]; then
-  prefix="$here/../build/third_party"
+  prefix="$here/../../../build/third_party"
   mkdir -p "$prefix"
   prefix=$(cd "$prefix" && pwd)
   while read -r spec; do
