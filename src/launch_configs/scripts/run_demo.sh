@@ -11,7 +11,8 @@ out=build/demo
 mkdir -p "$out"
 echo "[demo] rviz snapshot of the robot model"
 bash src/launch_configs/scripts/snapshot.sh "$out/robot.png" 15 hexapod_description display.launch
-if [[ -f src/launch_configs/scripts/experiment.py ]]; then
+share=$WS/install/share
+if [[ -f $share/hexapod_sim/launch/sim.launch && -f $share/hexapod_control/launch/control.launch ]]; then
   /usr/bin/python3 src/launch_configs/scripts/experiment.py --demo --out "$out"
 else
   {

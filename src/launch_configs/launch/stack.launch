@@ -1,0 +1,38 @@
+<launch>
+  <!-- The full stack on the simulator: bullet_sim, robot_state_publisher, the controller, and (unless
+       blind) perception + the foothold planner, all nodelets in one manager. -->
+  <arg name="terrain" default="$(find hexapod_sim)/config/terrains/strips.yaml"/>
+  <arg name="blind" default="false"/>          <!-- true: planner off, the controller walks on Eq. 3 footholds -->
+  <arg name="perception" default="$(eval not arg('blind'))"/>
+  <arg name="lockstep" default="true"/>
+  <arg name="rviz" default="false"/>
+  <arg name="camera" default="true"/>
+  <arg name="manager" default="stack_manager"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(find hexapod_description)/urdf/hexapod.urdf"/>
+
+  <include file="$(find hexapod_sim)/launch/sim.launch">
+    <arg name="terrain" value="$(arg terrain)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="camera" value="$(arg camera)"/>
+  </include>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="50"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+  <include file="$(find hexapod_control)/launch/control.launch">
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+  <include if="$(arg perception)" file="$(find hexapod_perception)/launch/perception.launch">
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+  <include unless="$(arg blind)" file="$(find hexapod_planner)/launch/planner.launch">
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find launch_configs)/rviz/stack.rviz"/>
+</launch>

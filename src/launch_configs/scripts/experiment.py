@@ -1,0 +1,233 @@
+#!/usr/bin/env python3
+"""The paper's experiment (Section 6, Table 1) on the simulator: blind versus foothold-optimised walking
+over the irregular strips course, over several terrain seeds, with ground-truth slips, edge touchdowns,
+roll/pitch variance and falls from hexapod_sim/walk_metrics.h (recorded by the walk_experiment node).
+
+  experiment.py --seeds 10 --out build/experiment           # Table 1 (both modes, 10 seeds each)
+  experiment.py --demo --out build/demo                     # the README demo: one optimised run with
+                                                            # rviz snapshots under Xvfb, one blind run
+
+Each run is one `roslaunch launch_configs walk_experiment.launch` on its own ROS master port; the stack
+runs in lockstep on sim time, so results do not depend on the machine's load.
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+WS = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+MODES = {"blind": {"blind": "true"}, "optimised": {"blind": "false"}}
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def share_dir(pkg):
+    return subprocess.check_output(["rospack", "find", pkg], text=True).strip()
+
+
+def seeded_terrain(base_path, seed, out_dir):
+    """Copy of a terrain file with every generator's seed replaced by `seed`."""
+    with open(base_path) as f:
+        doc = yaml.safe_load(f)
+
+    def reseed(node):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                if k == "seed":
+                    node[k] = int(seed)
+                else:
+                    reseed(v)
+        elif isinstance(node, list):
+            for v in node:
+                reseed(v)
+
+    reseed(doc)
+    name = os.path.splitext(os.path.basename(base_path))[0]
+    path = os.path.join(out_dir, f"{name}_seed{seed}.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(doc, f, sort_keys=False)
+    return path
+
+
+class Xvfb:
+    def __init__(self):
+        self.display = 99
+        while os.path.exists(f"/tmp/.X11-unix/X{self.display}") or os.path.exists(f"/tmp/.X{self.display}-lock"):
+            self.display += 1
+        self.proc = subprocess.Popen(["Xvfb", f":{self.display}", "-screen", "0", "1280x960x24", "-nolisten", "tcp"],
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for _ in range(50):
+            if os.path.exists(f"/tmp/.X11-unix/X{self.display}"):
+                break
+            time.sleep(0.1)
+
+    def shot(self, path):
+        subprocess.run(["import", "-display", f":{self.display}", "-window", "root", path], check=False)
+
+    def close(self):
+        self.proc.terminate()
+        self.proc.wait()
+
+
+def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
+    label = f"{mode}_seed{seed}"
+    result = os.path.join(out_dir, f"{label}.json")
+    log = os.path.join(out_dir, f"{label}.log")
+    if os.path.exists(result):
+        os.remove(result)
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1")
+    xvfb = None
+    launch_args = [f"terrain:={terrain}", f"output:={result}", f"label:={label}", f"speed:={args.speed}",
+                   f"distance:={args.distance}", f"timeout:={args.sim_timeout}"]
+    launch_args += [f"{k}:={v}" for k, v in MODES[mode].items()]
+    if snapshots:
+        xvfb = Xvfb()
+        env.update(DISPLAY=f":{xvfb.display}", LIBGL_ALWAYS_SOFTWARE="1")
+        launch_args.append("rviz:=true")
+    cmd = ["roslaunch", "-p", str(port), "launch_configs", "walk_experiment.launch"] + launch_args
+    print(f"[experiment] {label}: {' '.join(cmd)}", flush=True)
+    t0 = time.time()
+    with open(log, "w") as logf:
+        proc = subprocess.Popen(cmd, env=env, stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
+        shots = list(snapshots or [])
+        try:
+            while proc.poll() is None:
+                if time.time() - t0 > args.wall_timeout:
+                    print(f"[experiment] {label}: wall-clock timeout after {args.wall_timeout} s", flush=True)
+                    break
+                if shots and time.time() - t0 >= shots[0][0]:
+                    xvfb.shot(shots.pop(0)[1])
+                time.sleep(0.2)
+        finally:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGINT)
+                try:
+                    proc.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                    proc.wait()
+            if xvfb:
+                xvfb.close()
+    wall = time.time() - t0
+    if not os.path.exists(result):
+        print(f"[experiment] {label}: no result (see {log})", flush=True)
+        return {"label": label, "mode": mode, "seed": seed, "result": "no result", "log": log, "wall_time": wall}
+    with open(result) as f:
+        r = json.load(f)
+    r.update(mode=mode, seed=seed, wall_time=wall)
+    print(f"[experiment] {label}: {r['result']}, {r['slips']} slips, {r['edge_touchdowns']}/{r['touchdowns']} "
+          f"edge touchdowns, {r['distance']:.2f} m, roll var {r['roll_variance']:.2e}, "
+          f"pitch var {r['pitch_variance']:.2e} ({wall:.0f} s wall)", flush=True)
+    return r
+
+
+def summarise(runs):
+    rows = {}
+    for mode in MODES:
+        rs = [r for r in runs if r["mode"] == mode]
+        ok = [r for r in rs if "slips" in r]
+        if not rs:
+            continue
+        n = max(1, len(ok))
+        rows[mode] = {
+            "runs": len(rs),
+            "completed": sum(1 for r in ok if r["result"] == "completed"),
+            "falls": sum(1 for r in ok if r["fell"]),
+            "no_result": len(rs) - len(ok),
+            "slips": sum(r["slips"] for r in ok),
+            "touchdowns": sum(r["touchdowns"] for r in ok),
+            "edge_touchdowns": sum(r["edge_touchdowns"] for r in ok),
+            "roll_variance": sum(r["roll_variance"] for r in ok) / n,
+            "pitch_variance": sum(r["pitch_variance"] for r in ok) / n,
+            "mean_speed": sum(r["mean_speed"] for r in ok) / n,
+        }
+    return rows
+
+
+def write_report(path, rows, runs, args, extra=""):
+    lines = ["# Experiment report: blind vs foothold-optimised walking (paper Table 1)", "",
+             f"Terrain: `{args.terrain}`, seeds {args.first_seed}..{args.first_seed + args.seeds - 1}, "
+             f"speed {args.speed} m/s, distance {args.distance} m. Metrics: hexapod_sim/walk_metrics.h "
+             "(docs/experiment.md).", "",
+             "| mode | runs | completed | falls | slips | edge touchdowns | roll var (1e-4 rad²) | pitch var (1e-4 rad²) | mean speed (m/s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for mode, r in rows.items():
+        lines.append(f"| {mode} | {r['runs']} | {r['completed']} | {r['falls']} | {r['slips']} | "
+                     f"{r['edge_touchdowns']}/{r['touchdowns']} | {r['roll_variance'] * 1e4:.2f} | "
+                     f"{r['pitch_variance'] * 1e4:.2f} | {r['mean_speed']:.3f} |")
+    lines += ["", "Paper (10 runs each, real robot): blind 47 slips, roll 5.71, pitch 5.40; optimised 2 slips, "
+              "roll 2.72, pitch 3.21 (1e-4 rad²).", "", "## Runs", "",
+              "| run | result | slips | edge touchdowns | distance (m) | roll var | pitch var | wall (s) |",
+              "|---|---|---|---|---|---|---|---|"]
+    for r in runs:
+        if "slips" in r:
+            lines.append(f"| {r['label']} | {r['result']} | {r['slips']} | {r['edge_touchdowns']}/{r['touchdowns']} | "
+                         f"{r['distance']:.2f} | {r['roll_variance']:.2e} | {r['pitch_variance']:.2e} | {r['wall_time']:.0f} |")
+        else:
+            lines.append(f"| {r['label']} | {r['result']} (log: {r['log']}) | | | | | | {r['wall_time']:.0f} |")
+    if extra:
+        lines += ["", extra]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", default=os.path.join(WS, "build", "experiment"))
+    p.add_argument("--terrain", default=None, help="terrain file (default: hexapod_sim strips.yaml)")
+    p.add_argument("--seeds", type=int, default=10)
+    p.add_argument("--first-seed", type=int, default=1)
+    p.add_argument("--modes", default="blind,optimised")
+    p.add_argument("--speed", type=float, default=0.15)
+    p.add_argument("--distance", type=float, default=2.4)
+    p.add_argument("--sim-timeout", type=float, default=60.0, help="sim seconds allowed for the walk")
+    p.add_argument("--wall-timeout", type=float, default=600.0)
+    p.add_argument("--demo", action="store_true", help="one optimised run with rviz snapshots, one blind run")
+    args = p.parse_args()
+    if args.terrain is None:
+        args.terrain = os.path.join(share_dir("hexapod_sim"), "config", "terrains", "strips.yaml")
+    os.makedirs(args.out, exist_ok=True)
+    terrains = os.path.join(args.out, "terrains")
+    os.makedirs(terrains, exist_ok=True)
+
+    runs = []
+    if args.demo:
+        args.seeds = 1
+        terrain = seeded_terrain(args.terrain, args.first_seed, terrains)
+        shots = [(t, os.path.join(args.out, f"walk_{i}.png")) for i, t in enumerate((25, 45, 65, 85))]
+        runs.append(run_once("optimised", terrain, args.first_seed, args.out, args, snapshots=shots))
+        runs.append(run_once("blind", terrain, args.first_seed, args.out, args))
+        images = [s[1] for s in shots if os.path.exists(s[1])]
+        extra = "## Snapshots\n\n" + "\n".join(f"![{os.path.basename(i)}]({os.path.basename(i)})" for i in images)
+        if os.path.exists(os.path.join(args.out, "robot.png")):
+            extra += "\n![robot model](robot.png)"
+    else:
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
+            terrain = seeded_terrain(args.terrain, seed, terrains)
+            for mode in args.modes.split(","):
+                runs.append(run_once(mode, terrain, seed, args.out, args))
+        extra = ""
+    rows = summarise(runs)
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump({"summary": rows, "runs": runs}, f, indent=2)
+    write_report(os.path.join(args.out, "report.md"), rows, runs, args, extra)
+    failed = any("slips" not in r for r in runs)
+    print(f"[experiment] report: {os.path.join(args.out, 'report.md')}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,225 @@
+// walk_experiment: drives one walking run of the paper's experiment (Section 6) and records its
+// ground-truth metrics with hexapod_sim::WalkMetrics: waits until the controller stands, commands a
+// forward walk over `distance`, stops, and writes the run's metrics as JSON, then shuts down (the launch
+// file marks it required, so the whole stack ends with it).
+#include <ros/ros.h>
+
+#include <geometry_msgs/Twist.h>
+#include <hexapod_control/GaitState.h>
+#include <hexapod_description/FootContactArray.h>
+#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_sim/terrain.h>
+#include <hexapod_sim/walk_metrics.h>
+#include <nav_msgs/Odometry.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace {
+
+template <typename T>
+T param(ros::NodeHandle& nh, const std::string& name, T def, T lo, T hi) {
+  T v = def;
+  nh.param(name, v, def);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream s;
+    s << "parameter ~" << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(s.str());
+  }
+  return v;
+}
+
+class WalkExperiment {
+ public:
+  explicit WalkExperiment(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    speed_ = param(pnh, "speed", 0.15, -0.5, 0.5);
+    lateral_ = param(pnh, "lateral_speed", 0.0, -0.5, 0.5);
+    yaw_rate_ = param(pnh, "yaw_rate", 0.0, -1.5, 1.5);
+    distance_ = param(pnh, "distance", 2.0, 0.0, 100.0);
+    duration_ = param(pnh, "walk_duration", 0.0, 0.0, 1000.0);  // > 0: walk this long instead of a distance
+    timeout_ = param(pnh, "timeout", 90.0, 1.0, 3600.0);
+    stand_time_ = param(pnh, "stand_time", 2.0, 0.0, 60.0);
+    stop_time_ = param(pnh, "stop_time", 1.0, 0.0, 60.0);
+    pnh.param<std::string>("output", output_, "walk_experiment.json");
+    pnh.param<std::string>("label", label_, "");
+    std::string terrain_path;
+    pnh.param<std::string>("terrain", terrain_path, "");
+    if (!terrain_path.empty()) terrain_ = std::make_unique<hexapod_sim::Terrain>(hexapod_sim::loadTerrainFile(terrain_path));
+    terrain_path_ = terrain_path;
+
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    contacts_sub_ = nh.subscribe("foot_contacts", 50, &WalkExperiment::onContacts, this, hints);
+    odom_sub_ = nh.subscribe("ground_truth/odom", 50, &WalkExperiment::onOdom, this, hints);
+    gait_sub_ = nh.subscribe("gait_state", 10, &WalkExperiment::onGait, this);
+    plan_sub_ = nh.subscribe("foothold_plan", 10, &WalkExperiment::onPlan, this);
+    timer_ = nh.createTimer(ros::Duration(0.02), &WalkExperiment::onTimer, this);
+  }
+
+ private:
+  enum class Phase { kWaitStanding, kWalk, kStop, kDone };
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    odom_ = m;
+    if (!have_start_time_) {
+      start_time_ = m->header.stamp.toSec();
+      have_start_time_ = true;
+    }
+  }
+  void onGait(const hexapod_control::GaitState::ConstPtr& m) { gait_ = m; }
+  void onPlan(const hexapod_planner::FootholdPlan::ConstPtr& m) {
+    if (phase_ == Phase::kWalk) ++plan_status_[m->status];
+    if (phase_ == Phase::kWalk && m->status == hexapod_planner::FootholdPlan::STATUS_OK) {
+      double moved = 0;
+      for (size_t k = 0; k < m->footholds.size() && k < m->preplanned.size(); ++k)
+        moved += std::hypot(m->footholds[k].x - m->preplanned[k].x, m->footholds[k].y - m->preplanned[k].y);
+      plan_adjustment_sum_ += moved / std::max<size_t>(1, m->footholds.size());
+      ++plan_adjustment_n_;
+    }
+  }
+
+  void onContacts(const hexapod_description::FootContactArray::ConstPtr& m) {
+    if (!odom_) return;
+    const size_t n = m->contacts.size();
+    if (!metrics_) metrics_ = std::make_unique<hexapod_sim::WalkMetrics>(static_cast<int>(n), terrain_.get());
+    in_contact_.resize(n);
+    slip_.resize(n);
+    point_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      in_contact_[i] = m->contacts[i].in_contact;
+      slip_[i] = m->contacts[i].slip_speed;
+      point_[i] = Eigen::Vector3d(m->contacts[i].point.x, m->contacts[i].point.y, m->contacts[i].point.z);
+    }
+    const auto& p = odom_->pose.pose;
+    metrics_->update(m->header.stamp.toSec(), in_contact_, slip_, point_,
+                     Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
+                     Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z),
+                     phase_ == Phase::kWalk);
+  }
+
+  void publishCmd(double vx, double vy, double wz) {
+    geometry_msgs::Twist t;
+    t.linear.x = vx;
+    t.linear.y = vy;
+    t.angular.z = wz;
+    cmd_pub_.publish(t);
+  }
+
+  void onTimer(const ros::TimerEvent&) {
+    if (!odom_ || !have_start_time_) return;
+    const double now = odom_->header.stamp.toSec();
+    const auto& pos = odom_->pose.pose.position;
+    const bool fell = metrics_ && metrics_->totals().fell;
+    switch (phase_) {
+      case Phase::kWaitStanding: {
+        const bool standing = gait_ && gait_->mode == hexapod_control::GaitState::MODE_STANDING;
+        if (standing && now - start_time_ >= stand_time_) {
+          phase_ = Phase::kWalk;
+          walk_start_t_ = now;
+          x0_ = pos.x, y0_ = pos.y;
+          ROS_INFO("walk_experiment: walking at %.2f m/s from x = %.3f", speed_, x0_);
+        } else if (now - start_time_ > timeout_) {
+          finish("controller never reported standing");
+        }
+        publishCmd(0, 0, 0);
+        break;
+      }
+      case Phase::kWalk: {
+        const double travelled = std::hypot(pos.x - x0_, pos.y - y0_);
+        const bool reached = duration_ > 0 ? now - walk_start_t_ >= duration_ : travelled >= distance_;
+        if (reached || fell || now - walk_start_t_ > timeout_) {
+          walk_end_t_ = now;
+          x1_ = pos.x, y1_ = pos.y;
+          phase_ = Phase::kStop;
+          reason_ = reached ? "completed" : fell ? "fell" : "timeout";
+          publishCmd(0, 0, 0);
+        } else {
+          publishCmd(speed_, lateral_, yaw_rate_);
+        }
+        break;
+      }
+      case Phase::kStop:
+        publishCmd(0, 0, 0);
+        if (now - walk_end_t_ >= stop_time_ || fell) finish(reason_);
+        break;
+      case Phase::kDone:
+        break;
+    }
+  }
+
+  void finish(const std::string& reason) {
+    phase_ = Phase::kDone;
+    const hexapod_sim::WalkMetrics::Totals t = metrics_ ? metrics_->totals() : hexapod_sim::WalkMetrics::Totals{};
+    const double walked = walk_end_t_ - walk_start_t_;
+    const double dist = std::hypot(x1_ - x0_, y1_ - y0_);
+    std::ofstream o(output_);
+    o << "{\n"
+      << "  \"label\": \"" << label_ << "\",\n"
+      << "  \"terrain\": \"" << terrain_path_ << "\",\n"
+      << "  \"result\": \"" << reason << "\",\n"
+      << "  \"fell\": " << (t.fell ? "true" : "false") << ",\n"
+      << "  \"slips\": " << t.slips << ",\n"
+      << "  \"touchdowns\": " << t.touchdowns << ",\n"
+      << "  \"edge_touchdowns\": " << t.edge_touchdowns << ",\n"
+      << "  \"roll_variance\": " << t.roll_variance << ",\n"
+      << "  \"pitch_variance\": " << t.pitch_variance << ",\n"
+      << "  \"roll_max\": " << t.roll_max << ",\n"
+      << "  \"pitch_max\": " << t.pitch_max << ",\n"
+      << "  \"distance\": " << dist << ",\n"
+      << "  \"walk_time\": " << walked << ",\n"
+      << "  \"mean_speed\": " << (walked > 0 ? dist / walked : 0.0) << ",\n"
+      << "  \"plans\": {";
+    bool first = true;
+    for (const auto& kv : plan_status_) {
+      o << (first ? "" : ", ") << "\"" << int(kv.first) << "\": " << kv.second;
+      first = false;
+    }
+    o << "},\n"
+      << "  \"mean_plan_adjustment\": " << (plan_adjustment_n_ ? plan_adjustment_sum_ / plan_adjustment_n_ : 0.0) << ",\n"
+      << "  \"blind_steps\": " << (gait_ ? gait_->blind_steps : 0) << ",\n"
+      << "  \"planned_steps\": " << (gait_ ? gait_->planned_steps : 0) << ",\n"
+      << "  \"qp_failures\": " << (gait_ ? gait_->qp_failures : 0) << "\n"
+      << "}\n";
+    o.close();
+    ROS_INFO("walk_experiment: %s — %d slips, %d/%d edge touchdowns, %.3f m in %.1f s; wrote %s", reason.c_str(),
+             t.slips, t.edge_touchdowns, t.touchdowns, dist, walked, output_.c_str());
+    ros::shutdown();
+  }
+
+  double speed_, lateral_, yaw_rate_, distance_, duration_, timeout_, stand_time_, stop_time_;
+  std::string output_, label_, terrain_path_, reason_ = "timeout";
+  std::unique_ptr<hexapod_sim::Terrain> terrain_;
+  std::unique_ptr<hexapod_sim::WalkMetrics> metrics_;
+  ros::Publisher cmd_pub_;
+  ros::Subscriber contacts_sub_, odom_sub_, gait_sub_, plan_sub_;
+  ros::Timer timer_;
+  nav_msgs::Odometry::ConstPtr odom_;
+  hexapod_control::GaitState::ConstPtr gait_;
+  Phase phase_ = Phase::kWaitStanding;
+  bool have_start_time_ = false;
+  double start_time_ = 0, walk_start_t_ = 0, walk_end_t_ = 0, x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0;
+  std::vector<bool> in_contact_;
+  std::vector<double> slip_;
+  std::vector<Eigen::Vector3d> point_;
+  std::map<uint8_t, int> plan_status_;
+  double plan_adjustment_sum_ = 0;
+  int plan_adjustment_n_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "walk_experiment");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    WalkExperiment e(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& ex) {
+    ROS_FATAL("walk_experiment: %s", ex.what());
+    return 1;
+  }
+  return 0;
+}
