@@ -10,6 +10,6 @@ if [[ ${1:-} == --catkin-make ]]; then
   exit 0
 fi
 export MAKEFLAGS="-j$jobs"
-colcon build --merge-install --build-base build/colcon --install-base install \
+colcon build --base-paths src --merge-install --build-base build/colcon --install-base install \
   --event-handlers console_direct- console_cohesion+ summary+ \
   --cmake-args "${cmake_args[@]}" ${HEXAPOD_COLCON_ARGS:-}

@@ -15,7 +15,7 @@ else
   rm -rf build/colcon/*/test_results
 fi
 # Sequential: rostests each start their own master, and the machine has two cores.
-colcon test --merge-install --build-base build/colcon --install-base install --executor sequential \
+colcon test --base-paths src --merge-install --build-base build/colcon --install-base install --executor sequential \
   --event-handlers console_direct- console_cohesion+ summary+ ${HEXAPOD_COLCON_ARGS:-} || true
 echo
 echo "==================== test results ===================="
