@@ -13,7 +13,7 @@ set(STACK_PACKAGES roscpp std_msgs geometry_msgs hexapod_description hexapod_per
 find_package(catkin REQUIRED COMPONENTS ${STACK_PACKAGES})
 catkin_package(CATKIN_DEPENDS ${STACK_PACKAGES})
 
-install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/snapshot.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
