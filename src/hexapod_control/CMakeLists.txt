@@ -8,8 +8,61 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_description hexapod_planner hexapod_perception)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_description)
+# Only the message headers of hexapod_planner / hexapod_perception are used (by the nodelet). Finding them as
+# catkin components would also import their libraries, which the controller does not link; look up the
+# generated headers instead (package.xml still orders the builds).
+find_path(HEXAPOD_PLANNER_MSG_INCLUDE_DIR hexapod_planner/FootholdPlan.h)
+find_path(HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR hexapod_perception/ElevationMap.h)
+find_package(Eigen3 REQUIRED)
+# eiquadprog: PyPI C++ wheel (LGPL-3, linked dynamically) in build/third_party/cmeel.prefix, see
+# src/launch_configs/setup/pip-packages.txt; scripts/env.sh puts that prefix on CMAKE_PREFIX_PATH.
+find_package(eiquadprog 1.3 REQUIRED
+  HINTS ${CMAKE_CURRENT_SOURCE_DIR}/../../build/third_party/cmeel.prefix)
+find_package(NLopt REQUIRED)
+get_target_property(EIQUADPROG_LIBRARY eiquadprog::eiquadprog IMPORTED_LOCATION_RELEASE)
+get_filename_component(EIQUADPROG_LIBDIR "${EIQUADPROG_LIBRARY}" DIRECTORY)
+# The wheel's library is not in a system path: keep its directory in the rpath of everything we build/install.
+set(CMAKE_INSTALL_RPATH "${EIQUADPROG_LIBDIR}")
+set(CMAKE_BUILD_RPATH "${EIQUADPROG_LIBDIR}")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH TRUE)
+
 add_message_files(FILES GaitState.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_description hexapod_planner hexapod_perception)
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_description
+  DEPENDS EIGEN3)
+
+# ---- ROS-free core --------------------------------------------------------------------------------
+add_library(${PROJECT_NAME}_core
+  src/leg_kinematics.cpp
+  src/gait_scheduler.cpp
+  src/foothold_preplanner.cpp
+  src/swing_trajectory.cpp
+  src/qp_solver.cpp
+  src/balance_controller.cpp
+  src/body_trajectory.cpp
+  src/joint_command.cpp
+  src/controller.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${catkin_LIBRARIES} PRIVATE eiquadprog::eiquadprog NLopt::nlopt)
+# catkin_LIBRARIES carries roscpp etc. from the message packages; the core uses only hexapod_description_core.
+
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# ---- tests ----------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  get_filename_component(HEXAPOD_DESCRIPTION_SHARE "${hexapod_description_DIR}/.." ABSOLUTE)
+  foreach(t kinematics gait foothold swing balance controller)
+    catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
+    target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core NLopt::nlopt gtest_main)
+    target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE
+      HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
+  endforeach()
+endif()

@@ -1,0 +1,62 @@
+// Body trajectory (paper Section 4.3): desired position, velocity and attitude integrated from the velocity
+// command, plus the Eq. 12 correction from optimised footholds, cubic-interpolated over the swing.
+#pragma once
+
+#include "hexapod_control/balance_controller.h"
+#include "hexapod_control/types.h"
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+namespace hexapod_control {
+
+class BodyTrajectory {
+ public:
+  struct Config {
+    double body_height = 0.25;       ///< base_link above the ground under the stance feet [m]
+    double max_accel = 0.5;          ///< command ramp [m/s^2]
+    double max_yaw_accel = 2.0;      ///< command ramp [rad/s^2]
+    double max_lead = 0.08;          ///< |desired - measured| horizontal bound [m] (no wind-up)
+    double max_yaw_lead = 0.2;       ///< [rad]
+    double height_time_constant = 0.3;  ///< low-pass of the ground height under the body [s]
+    void validate() const;
+  };
+  explicit BodyTrajectory(const Config& config);
+
+  /// Starts the reference at the measured pose; ground_z = terrain height under the stance feet [m].
+  void reset(const Eigen::Vector3d& position, double yaw, double ground_z);
+
+  /// Advances by dt [s] with the command (heading frame) and returns the desired body state (world).
+  /// @param measured the estimated body position [m] and yaw [rad] (for the lead bound)
+  /// @param ground_z current terrain height estimate under the stance feet [m]
+  BodyState update(double dt, const VelocityCommand& cmd, const Eigen::Vector3d& measured, double measured_yaw,
+                   double ground_z);
+
+  /// Eq. 12 with the mean: delta = mean_i (p*_i - p_pre,i) (horizontal only; dz = 0).
+  static Eigen::Vector3d correctionFromFootholds(const std::vector<Eigen::Vector3d>& optimised,
+                                                 const std::vector<Eigen::Vector3d>& preplanned);
+  /// Adds `delta` to the trajectory, blended in by a cubic with zero end velocities over `duration` [s]
+  /// (the rest of the current swing). Corrections accumulate (the body trajectory stays shifted).
+  void addCorrection(const Eigen::Vector3d& delta, double duration);
+
+  /// Ramped command as world-frame linear and angular velocity.
+  Eigen::Vector3d desiredVelocity() const;
+  Eigen::Vector3d desiredAngularVelocity() const { return Eigen::Vector3d(0, 0, yaw_rate_); }
+  const BodyState& desired() const { return desired_; }
+  double yaw() const { return yaw_; }
+  /// Correction offset now [m] (for tests and logs).
+  Eigen::Vector3d correctionOffset() const;
+  const Config& config() const { return config_; }
+
+ private:
+  Config config_;
+  Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();  ///< integrated reference (x, y), z unused
+  double yaw_ = 0.0, ground_z_ = 0.0;
+  double vx_ = 0, vy_ = 0, yaw_rate_ = 0;           ///< ramped command (heading frame)
+  Eigen::Vector3d corr_from_ = Eigen::Vector3d::Zero(), corr_to_ = Eigen::Vector3d::Zero();
+  double corr_t_ = 0.0, corr_duration_ = 0.0;
+  BodyState desired_;
+};
+
+}  // namespace hexapod_control

@@ -1,0 +1,147 @@
+// The tripod-trot controller of paper Section 5, composed from the pieces in this package:
+// gait scheduler -> foothold preplanning (Eq. 3) -> swing trajectories (Eq. 13-15) and body trajectory
+// (Eq. 12) -> CBC (Eq. 16-21) -> joint commands (Eq. 22-23). ROS-free; the nodelet and the closed-loop
+// harness both drive it through update().
+#pragma once
+
+#include "hexapod_control/balance_controller.h"
+#include "hexapod_control/body_trajectory.h"
+#include "hexapod_control/foothold_preplanner.h"
+#include "hexapod_control/gait_scheduler.h"
+#include "hexapod_control/joint_command.h"
+#include "hexapod_control/leg_kinematics.h"
+#include "hexapod_control/state_estimator.h"
+#include "hexapod_control/swing_trajectory.h"
+#include "hexapod_control/types.h"
+
+#include <hexapod_description/robot_description.h>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace hexapod_control {
+
+/// The foothold request sent at each lift-off event (one per step).
+struct FootholdRequestData {
+  unsigned step_id = 0;
+  int swing_group = -1;                 ///< index into RobotDescription::tripod_groups, -1 if none matches
+  double stamp = 0.0;                   ///< controller time of the lift-off [s]
+  std::vector<int> legs;
+  std::vector<Eigen::Vector3d> preplanned;  ///< Eq. 3, world [m]
+};
+
+class Controller {
+ public:
+  enum class Mode { kIdle = 0, kStandingUp = 1, kStanding = 2, kWalking = 3, kDamping = 4 };
+  enum class LegMode { kStance, kSwing, kSearch };
+
+  struct Config {
+    GaitScheduler::Config gait;
+    FootholdPreplanner::Config preplanner;
+    SwingTrajectory::Config swing;
+    SwingImpedance::Config impedance;
+    CentroidalBalanceController::Config cbc;
+    BodyTrajectory::Config body;
+    JointCommandMapper::Config joints;
+    double nominal_reach = 0.24;        ///< foot from the hip yaw axis along the mounting direction [m]
+    double stand_up_duration = 2.0;     ///< [s]
+    double contact_min_normal_z = 0.5;  ///< contacts on steeper faces are not touchdowns
+    double contact_min_force = 1.0;     ///< [N] threshold only (first-contact impulses are huge)
+    double contact_debounce = 0.02;     ///< contact losses shorter than this are ignored [s]
+    double early_touchdown_phase = 0.5; ///< a swing foot touching down after this phase lands early
+    double dls_lambda = 0.02;           ///< damped least squares [m]
+    double max_vx = 0.3, max_vy = 0.2, max_yaw_rate = 1.0;  ///< command limits [m/s], [rad/s]
+    double stop_delay = 0.2;            ///< zero command this long -> stop walking [s]
+    bool fit_stance_plane_tilt = false; ///< Eq. 3 heights: tilted LSQ plane (true) or level mean (false)
+    void validate() const;
+  };
+
+  /// Per-leg view for diagnostics, markers and tests.
+  struct LegInfo {
+    LegMode mode = LegMode::kStance;
+    bool contact = false;            ///< filtered
+    bool scheduled_swing = false;
+    double swing_phase = 0.0;
+    bool planned_target = false;     ///< the target came from a plan (fixed for this swing)
+    Eigen::Vector3d foot = Eigen::Vector3d::Zero();      ///< measured foot centre, world
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();    ///< touchdown target / support point, world
+    Eigen::Vector3d preplanned = Eigen::Vector3d::Zero();
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< CBC GRF, world [N]
+    Eigen::Vector3d swing_reference = Eigen::Vector3d::Zero();
+    SwingTrajectory trajectory;
+  };
+
+  Controller(const hexapod_description::RobotDescription& robot, const Config& config,
+             std::unique_ptr<StateEstimator> estimator = nullptr);
+
+  /// One control tick at time t [s]: returns the joint command for every joint (leg order).
+  JointCommandData update(const RobotState& measured, const VelocityCommand& cmd, double t);
+
+  /// Enter / leave the safe damping stance (stale inputs, faults). Leaving restarts with a stand-up.
+  void setDamping(bool on);
+  /// A plan for the swing of `step_id`: targets for `legs` (world). Rejected (false) when the step is no
+  /// longer swinging. Planned targets stay fixed for the swing; Eq. 12 shifts the body by their mean offset.
+  bool applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds);
+  void setFootholdRequestCallback(std::function<void(const FootholdRequestData&)> cb) { request_cb_ = std::move(cb); }
+  /// Terrain heights for Eq. 3 (e.g. the elevation map); empty = stance plane.
+  void setHeightFunction(HeightFunction h) { height_ = std::move(h); }
+
+  Mode mode() const { return mode_; }
+  const std::vector<LegInfo>& legs() const { return legs_; }
+  const BodyState& bodyTarget() const { return body_target_; }
+  const BodyState& bodyEstimate() const { return estimator_->estimate(); }
+  const GaitScheduler& gait() const { return gait_; }
+  unsigned currentStep() const { return step_id_; }
+  int swingGroup() const { return swing_group_; }
+  unsigned qpFailures() const { return cbc_.failures(); }
+  unsigned plannedSteps() const { return planned_steps_; }
+  unsigned blindSteps() const { return blind_steps_; }
+  const Config& config() const { return config_; }
+  const LegKinematics& kinematics(int leg) const { return kin_[leg]; }
+  /// Nominal foot position of a leg in the body frame (Eq. 3's {B}p_hip interpretation) [m].
+  Eigen::Vector3d nominalFoot(int leg) const;
+  /// Velocity command after clamping (the last update's).
+  const VelocityCommand& clampedCommand() const { return cmd_; }
+
+ private:
+  void updateContacts(const RobotState& m, double dt);
+  void startStandUp(const RobotState& m);
+  void startStanding();
+  void onLiftOff(const std::vector<int>& legs, double t);
+  Eigen::Vector3d stancePlane() const;
+  Eigen::Vector3d preplannedTarget(int leg, double t_sw_i) const;
+  int groupOf(const std::vector<int>& legs) const;
+
+  hexapod_description::RobotDescription robot_;
+  Config config_;
+  std::vector<LegKinematics> kin_;
+  std::unique_ptr<StateEstimator> estimator_;
+  GaitScheduler gait_;
+  FootholdPreplanner preplanner_;
+  SwingImpedance impedance_;
+  CentroidalBalanceController cbc_;
+  BodyTrajectory body_;
+  JointCommandMapper joints_;
+
+  Mode mode_ = Mode::kIdle;
+  bool damping_ = false;
+  double t_prev_ = 0.0, t_mode_ = 0.0, zero_cmd_time_ = 0.0;
+  bool have_t_ = false;
+  std::vector<LegInfo> legs_;
+  std::vector<double> contact_lost_time_;
+  std::vector<double> swing_start_time_;
+  std::vector<Eigen::Vector3d> stand_start_, q_;
+  BodyState body_target_;
+  VelocityCommand cmd_;
+  unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0;
+  int swing_group_ = -1;
+  std::vector<int> swing_legs_;
+  std::function<void(const FootholdRequestData&)> request_cb_;
+  HeightFunction height_;
+  std::vector<Eigen::Vector3d> r_;      // scratch: stance offsets
+  std::vector<int> stance_idx_;
+  std::vector<Eigen::Vector3d> forces_;
+};
+
+}  // namespace hexapod_control

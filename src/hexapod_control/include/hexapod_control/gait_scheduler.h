@@ -1,0 +1,80 @@
+// Gait scheduler (paper Section 2.2, Fig. 4): a gait clock and a phase table that says when each leg
+// swings. The tripod trot is one table; wave or ripple gaits are other tables, not other code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hexapod_control {
+
+/// Phase-table gait scheduler with the optional touchdown-wait rule.
+///
+/// The cycle lasts T_sw + T_st. Leg i lifts off at cycle phase `lift_off_phase[i]` and swings for the
+/// fraction T_sw / (T_sw + T_st) of the cycle. Rule beyond the paper (on by default, see docs/control.md):
+/// the clock does not cross a lift-off event while a leg whose scheduled swing has ended has not yet
+/// touched down, waiting at most `max_touchdown_wait`.
+class GaitScheduler {
+ public:
+  struct Config {
+    double swing_duration = 0.3;   ///< T_sw [s]
+    double stance_duration = 0.3;  ///< T_st [s]
+    /// per leg: cycle phase in [0, 1) at which the leg lifts off (tripod: A at 0, B at 0.5)
+    std::vector<double> lift_off_phase{0.0, 0.5, 0.0, 0.5, 0.0, 0.5};
+    bool wait_for_touchdown = true;  ///< the touchdown-wait rule
+    double max_touchdown_wait = 0.3;  ///< [s]
+    /// Throws std::invalid_argument naming the field, its value and the allowed range.
+    void validate(int num_legs) const;
+    /// The tripod phase table for `num_legs` legs with the two groups given.
+    static std::vector<double> tripodTable(int num_legs, const std::vector<int>& group_b);
+  };
+
+  GaitScheduler(const Config& config, int num_legs);
+
+  /// Starts (true) or requests a stop (false). A stop takes effect at the next lift-off event: legs in
+  /// swing finish their swing, no new leg lifts off, the clock holds there.
+  void setWalking(bool walking);
+  bool walkingRequested() const { return walking_; }
+  /// True while the clock runs or any leg is scheduled to swing.
+  bool active() const;
+
+  /// Advances the clock by dt [s]. `landed[i]`: leg i is on the ground (used by the touchdown-wait rule).
+  void update(double dt, const std::vector<bool>& landed);
+
+  /// Scheduled to swing now.
+  bool isSwing(int leg) const { return swing_[leg]; }
+  /// Swing phase in [0, 1] of a swinging leg (0 for stance legs).
+  double swingPhase(int leg) const;
+  /// Time since the leg's lift-off [s] (t_sw,i of Eq. 3), 0 in stance.
+  double swingTime(int leg) const { return swingPhase(leg) * config_.swing_duration; }
+  /// Legs that lifted off / whose scheduled swing ended during the last update.
+  const std::vector<int>& liftOffs() const { return lift_offs_; }
+  const std::vector<int>& swingEnds() const { return swing_ends_; }
+  /// Seconds the clock has been held by the touchdown-wait rule at the current event.
+  double waitTime() const { return wait_; }
+  /// Number of lift-off events so far (a step = one lift-off event).
+  unsigned stepCount() const { return steps_; }
+  double clockPhase() const { return tau_; }
+  const Config& config() const { return config_; }
+  int numLegs() const { return n_; }
+
+ private:
+  double swingFraction() const;
+  /// Phase elapsed since leg's lift-off, in [0, 1).
+  double sinceLiftOff(int leg, double tau) const;
+  bool liftsAt(int leg, double tau) const;
+
+  Config config_;
+  int n_;
+  bool canFire(const std::vector<bool>& landed) const;
+
+  bool walking_ = false;
+  bool running_ = false;
+  bool pending_ = false;  ///< the clock stands at a lift-off event that has not fired yet
+  double tau_ = 0.0;   ///< cycle phase [0, 1)
+  double wait_ = 0.0;
+  unsigned steps_ = 0;
+  std::vector<bool> swing_;
+  std::vector<int> lift_offs_, swing_ends_;
+};
+
+}  // namespace hexapod_control

@@ -1,0 +1,106 @@
+#include "hexapod_control/body_trajectory.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace hexapod_control {
+namespace {
+[[noreturn]] void bad(const std::string& name, double value, const std::string& range) {
+  std::ostringstream s;
+  s << "BodyTrajectory::Config: " << name << " = " << value << " out of range " << range;
+  throw std::invalid_argument(s.str());
+}
+double approach(double x, double target, double max_step) {
+  return x + std::clamp(target - x, -max_step, max_step);
+}
+double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+}  // namespace
+
+void BodyTrajectory::Config::validate() const {
+  if (!(body_height > 0.05 && body_height < 0.45)) bad("body_height", body_height, "(0.05, 0.45) m");
+  if (!(max_accel > 0 && max_accel < 20)) bad("max_accel", max_accel, "(0, 20) m/s^2");
+  if (!(max_yaw_accel > 0 && max_yaw_accel < 50)) bad("max_yaw_accel", max_yaw_accel, "(0, 50) rad/s^2");
+  if (!(max_lead > 0 && max_lead < 1)) bad("max_lead", max_lead, "(0, 1) m");
+  if (!(max_yaw_lead > 0 && max_yaw_lead < 1.5)) bad("max_yaw_lead", max_yaw_lead, "(0, 1.5) rad");
+  if (!(height_time_constant >= 0 && height_time_constant < 10))
+    bad("height_time_constant", height_time_constant, "[0, 10) s");
+}
+
+BodyTrajectory::BodyTrajectory(const Config& config) : config_(config) { config_.validate(); }
+
+void BodyTrajectory::reset(const Eigen::Vector3d& position, double yaw, double ground_z) {
+  ref_ = position;
+  yaw_ = yaw;
+  ground_z_ = ground_z;
+  vx_ = vy_ = yaw_rate_ = 0.0;
+  corr_from_ = corr_to_ = Eigen::Vector3d::Zero();
+  corr_t_ = corr_duration_ = 0.0;
+  desired_ = BodyState();
+  desired_.position = Eigen::Vector3d(ref_.x(), ref_.y(), ground_z_ + config_.body_height);
+  desired_.rotation = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+Eigen::Vector3d BodyTrajectory::desiredVelocity() const {
+  return Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(vx_, vy_, 0.0);
+}
+
+Eigen::Vector3d BodyTrajectory::correctionOffset() const {
+  if (corr_duration_ <= 0.0) return corr_to_;
+  const double s = std::clamp(corr_t_ / corr_duration_, 0.0, 1.0);
+  return corr_from_ + (corr_to_ - corr_from_) * (3 * s * s - 2 * s * s * s);
+}
+
+BodyState BodyTrajectory::update(double dt, const VelocityCommand& cmd, const Eigen::Vector3d& measured,
+                                 double measured_yaw, double ground_z) {
+  vx_ = approach(vx_, cmd.vx, config_.max_accel * dt);
+  vy_ = approach(vy_, cmd.vy, config_.max_accel * dt);
+  yaw_rate_ = approach(yaw_rate_, cmd.yaw_rate, config_.max_yaw_accel * dt);
+  const Eigen::Vector3d v = desiredVelocity();
+  ref_ += v * dt;
+  yaw_ += yaw_rate_ * dt;
+  // No wind-up: the reference leads the measured body by at most max_lead / max_yaw_lead.
+  const Eigen::Vector3d off = correctionOffset();
+  Eigen::Vector2d lead = (ref_ + off - measured).head<2>();
+  if (lead.norm() > config_.max_lead) ref_.head<2>() -= lead * (1.0 - config_.max_lead / lead.norm());
+  const double yaw_lead = wrapAngle(yaw_ - measured_yaw);
+  if (std::abs(yaw_lead) > config_.max_yaw_lead)
+    yaw_ = measured_yaw + std::copysign(config_.max_yaw_lead, yaw_lead);
+  const double a = config_.height_time_constant > 0 ? std::min(1.0, dt / config_.height_time_constant) : 1.0;
+  ground_z_ += a * (ground_z - ground_z_);
+
+  // Eq. 12 correction, cubic over the swing: position blended, velocity = derivative of the blend.
+  Eigen::Vector3d corr_v = Eigen::Vector3d::Zero();
+  if (corr_duration_ > 0.0 && corr_t_ < corr_duration_) {
+    corr_t_ = std::min(corr_t_ + dt, corr_duration_);
+    const double s = corr_t_ / corr_duration_;
+    corr_v = (corr_to_ - corr_from_) * (6 * s - 6 * s * s) / corr_duration_;
+  }
+  const Eigen::Vector3d c = correctionOffset();
+  desired_.position = Eigen::Vector3d(ref_.x() + c.x(), ref_.y() + c.y(), ground_z_ + config_.body_height);
+  desired_.velocity = v + corr_v;
+  desired_.rotation = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  desired_.angular_velocity = desiredAngularVelocity();
+  return desired_;
+}
+
+Eigen::Vector3d BodyTrajectory::correctionFromFootholds(const std::vector<Eigen::Vector3d>& optimised,
+                                                        const std::vector<Eigen::Vector3d>& preplanned) {
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  const size_t n = std::min(optimised.size(), preplanned.size());
+  if (n == 0) return d;
+  for (size_t i = 0; i < n; ++i) d += optimised[i] - preplanned[i];
+  d /= static_cast<double>(n);
+  d.z() = 0.0;
+  return d;
+}
+
+void BodyTrajectory::addCorrection(const Eigen::Vector3d& delta, double duration) {
+  const Eigen::Vector3d now = correctionOffset();
+  corr_from_ = now;
+  corr_to_ = corr_to_ + delta;
+  corr_t_ = 0.0;
+  corr_duration_ = std::max(duration, 1e-3);
+}
+
+}  // namespace hexapod_control

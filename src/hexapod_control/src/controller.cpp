@@ -1,0 +1,347 @@
+#include "hexapod_control/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace hexapod_control {
+namespace {
+void check(const std::string& name, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream s;
+    s << "Controller::Config: " << name << " = " << v << " out of range [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(s.str());
+  }
+}
+double yawOf(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
+double finiteOr0(double x) { return std::isfinite(x) ? x : 0.0; }
+}  // namespace
+
+void Controller::Config::validate() const {
+  preplanner.validate();
+  swing.validate();
+  impedance.validate();
+  cbc.validate();
+  body.validate();
+  joints.validate();
+  check("nominal_reach", nominal_reach, 0.05, 1.0);
+  check("stand_up_duration", stand_up_duration, 0.0, 20.0);
+  check("contact_min_normal_z", contact_min_normal_z, 0.0, 1.0);
+  check("contact_min_force", contact_min_force, 0.0, 1000.0);
+  check("contact_debounce", contact_debounce, 0.0, 1.0);
+  check("early_touchdown_phase", early_touchdown_phase, 0.0, 1.0);
+  check("dls_lambda", dls_lambda, 0.0, 1.0);
+  check("max_vx", max_vx, 0.0, 2.0);
+  check("max_vy", max_vy, 0.0, 2.0);
+  check("max_yaw_rate", max_yaw_rate, 0.0, 5.0);
+  check("stop_delay", stop_delay, 0.0, 5.0);
+}
+
+Controller::Controller(const hexapod_description::RobotDescription& robot, const Config& config,
+                       std::unique_ptr<StateEstimator> estimator)
+    : robot_(robot),
+      config_(config),
+      estimator_(estimator ? std::move(estimator) : std::make_unique<GroundTruthEstimator>()),
+      gait_(config.gait, robot.numLegs()),
+      preplanner_(config.preplanner),
+      impedance_(config.impedance),
+      cbc_(config.cbc, robot.total_mass, robot.base_inertia),
+      body_(config.body),
+      joints_(config.joints) {
+  config_.validate();
+  for (const auto& leg : robot_.legs) kin_.emplace_back(leg);
+  const int n = robot_.numLegs();
+  legs_.resize(n);
+  for (auto& l : legs_) l.trajectory = SwingTrajectory(config_.swing);
+  contact_lost_time_.assign(n, 1e9);
+  swing_start_time_.assign(n, 0.0);
+  stand_start_.assign(n, Eigen::Vector3d::Zero());
+  q_.assign(n, Eigen::Vector3d::Zero());
+}
+
+Eigen::Vector3d Controller::nominalFoot(int leg) const {
+  const double yaw = kin_[leg].mountYaw();
+  Eigen::Vector3d p = robot_.legs[leg].hip_position +
+                      config_.nominal_reach * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  p.z() = -(config_.body.body_height - robot_.legs[leg].foot_radius);
+  return p;
+}
+
+int Controller::groupOf(const std::vector<int>& legs) const {
+  for (int g = 0; g < 2; ++g) {
+    std::vector<int> a = robot_.tripod_groups[g], b = legs;
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    if (a == b) return g;
+  }
+  return -1;
+}
+
+void Controller::updateContacts(const RobotState& m, double dt) {
+  for (int i = 0; i < robot_.numLegs(); ++i) {
+    bool raw = true;  // without contact sensing every foot counts as on the ground
+    if (static_cast<int>(m.contacts.size()) == robot_.numLegs()) {
+      const auto& c = m.contacts[i];
+      raw = c.in_contact && c.normal.z() >= config_.contact_min_normal_z && c.normal_force >= config_.contact_min_force;
+    }
+    if (raw) {
+      legs_[i].contact = true;
+      contact_lost_time_[i] = 0.0;
+    } else {
+      contact_lost_time_[i] += dt;
+      if (contact_lost_time_[i] >= config_.contact_debounce) legs_[i].contact = false;
+    }
+  }
+}
+
+Eigen::Vector3d Controller::stancePlane() const {
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& l : legs_)
+    if (l.mode == LegMode::kStance) pts.push_back(l.target);
+  if (pts.empty())
+    for (const auto& l : legs_) pts.push_back(l.target);
+  Eigen::Vector3d plane = FootholdPreplanner::fitPlane(pts);
+  if (!config_.fit_stance_plane_tilt) {
+    double z = 0;
+    for (const auto& p : pts) z += p.z();
+    plane = Eigen::Vector3d(z / static_cast<double>(pts.size()), 0.0, 0.0);
+  }
+  return plane;
+}
+
+Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
+  const BodyState& e = estimator_->estimate();
+  const Eigen::Vector3d p = preplanner_.preplan(e.position, e.rotation, nominalFoot(leg), e.velocity,
+                                                e.angular_velocity, body_.desiredVelocity(),
+                                                body_.desiredAngularVelocity(), config_.gait.stance_duration,
+                                                config_.gait.swing_duration, t_sw_i);
+  return FootholdPreplanner::withHeight(p, height_, robot_.legs[leg].foot_radius, stancePlane());
+}
+
+void Controller::startStandUp(const RobotState& /*m*/) {
+  mode_ = Mode::kStandingUp;
+  t_mode_ = t_prev_;
+  for (int i = 0; i < robot_.numLegs(); ++i) {
+    stand_start_[i] = kin_[i].forward(q_[i]);
+    legs_[i].mode = LegMode::kStance;
+  }
+}
+
+void Controller::startStanding() {
+  mode_ = Mode::kStanding;
+  const BodyState& e = estimator_->estimate();
+  for (auto& l : legs_) {
+    l.mode = LegMode::kStance;
+    l.target = l.foot;
+    l.planned_target = false;
+  }
+  const Eigen::Vector3d plane = stancePlane();
+  body_.reset(e.position, yawOf(e.rotation), plane[0] - robot_.legs[0].foot_radius);
+}
+
+void Controller::setDamping(bool on) {
+  if (on == damping_) return;
+  damping_ = on;
+  if (on) {
+    mode_ = Mode::kDamping;
+    gait_ = GaitScheduler(config_.gait, robot_.numLegs());
+  } else {
+    mode_ = Mode::kIdle;  // the next update stands up again
+  }
+}
+
+void Controller::onLiftOff(const std::vector<int>& lifted, double t) {
+  ++step_id_;
+  ++blind_steps_;
+  swing_legs_ = lifted;
+  swing_group_ = groupOf(lifted);
+  FootholdRequestData req;
+  req.step_id = step_id_;
+  req.swing_group = swing_group_;
+  req.stamp = t;
+  for (int i : lifted) {
+    LegInfo& l = legs_[i];
+    l.mode = LegMode::kSwing;
+    l.planned_target = false;
+    swing_start_time_[i] = t;
+    l.preplanned = preplannedTarget(i, 0.0);
+    l.trajectory.start(l.foot, l.preplanned, config_.gait.swing_duration);
+    req.legs.push_back(i);
+    req.preplanned.push_back(l.preplanned);
+  }
+  if (request_cb_) request_cb_(req);
+}
+
+bool Controller::applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds) {
+  if (step_id != step_id_ || legs.size() != footholds.size() || mode_ != Mode::kWalking) return false;
+  std::vector<Eigen::Vector3d> opt, pre;
+  double remaining = 0.0;
+  for (size_t k = 0; k < legs.size(); ++k) {
+    const int i = legs[k];
+    if (i < 0 || i >= robot_.numLegs() || legs_[i].mode != LegMode::kSwing || !footholds[k].allFinite()) continue;
+    legs_[i].planned_target = true;
+    legs_[i].trajectory.retarget(footholds[k]);
+    legs_[i].target = footholds[k];
+    opt.push_back(footholds[k]);
+    pre.push_back(legs_[i].preplanned);
+    remaining = std::max(remaining, config_.gait.swing_duration * (1.0 - gait_.swingPhase(i)));
+  }
+  if (opt.empty()) return false;
+  // Eq. 12 (with the mean; docs/control.md), blended by a cubic over the rest of the swing.
+  body_.addCorrection(BodyTrajectory::correctionFromFootholds(opt, pre), remaining);
+  ++planned_steps_;
+  if (blind_steps_ > 0) --blind_steps_;
+  return true;
+}
+
+JointCommandData Controller::update(const RobotState& m, const VelocityCommand& cmd_in, double t) {
+  const int n = robot_.numLegs();
+  JointCommandData out;
+  out.resize(robot_.numJoints());
+  const double dt = have_t_ ? std::clamp(t - t_prev_, 0.0, 0.05) : 0.0;
+  t_prev_ = t;
+  have_t_ = true;
+  const BodyState& e = estimator_->update(m, t);
+  const Eigen::Matrix3d& R = e.rotation;
+  std::vector<Eigen::Vector3d> qd(n);
+  for (int i = 0; i < n; ++i) {
+    q_[i] = m.q.segment<3>(3 * i);
+    qd[i] = m.qd.size() == m.q.size() ? Eigen::Vector3d(m.qd.segment<3>(3 * i)) : Eigen::Vector3d::Zero();
+    legs_[i].foot = e.position + R * (robot_.legs[i].hip_position + kin_[i].forward(q_[i]));
+  }
+  updateContacts(m, dt);
+  cmd_.vx = std::clamp(finiteOr0(cmd_in.vx), -config_.max_vx, config_.max_vx);
+  cmd_.vy = std::clamp(finiteOr0(cmd_in.vy), -config_.max_vy, config_.max_vy);
+  cmd_.yaw_rate = std::clamp(finiteOr0(cmd_in.yaw_rate), -config_.max_yaw_rate, config_.max_yaw_rate);
+
+  if (damping_) {
+    mode_ = Mode::kDamping;
+    for (int i = 0; i < n; ++i)
+      joints_.fill(kin_[i], JointCommandMapper::Phase::kDamping, q_[i], q_[i], Eigen::Vector3d::Zero(),
+                   Eigen::Vector3d::Zero(), 3 * i, out);
+    return out;
+  }
+  if (mode_ == Mode::kIdle) startStandUp(m);
+
+  if (mode_ == Mode::kStandingUp) {
+    const double T = config_.stand_up_duration;
+    const double s = T > 0 ? std::clamp((t - t_mode_) / T, 0.0, 1.0) : 1.0;
+    const double blend = 3 * s * s - 2 * s * s * s;
+    const double dblend = T > 0 && s < 1.0 ? (6 * s - 6 * s * s) / T : 0.0;
+    int in_contact = 0;
+    for (const auto& l : legs_) in_contact += l.contact ? 1 : 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d goal = nominalFoot(i) - robot_.legs[i].hip_position;
+      const Eigen::Vector3d l = stand_start_[i] + (goal - stand_start_[i]) * blend;
+      const Eigen::Vector3d ld = (goal - stand_start_[i]) * dblend;
+      Eigen::Vector3d qt;
+      kin_[i].inverse(l, qt);
+      qt = kin_[i].clampToLimits(qt);
+      const Eigen::Vector3d qdt = kin_[i].dlsVelocity(q_[i], ld, config_.dls_lambda);
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();  // weight share of the feet on the ground, as foot force
+      if (legs_[i].contact && in_contact > 0)
+        f = -R.transpose() * Eigen::Vector3d(0, 0, blend * cbc_.mass() * config_.cbc.gravity / in_contact);
+      legs_[i].force = -R * f;
+      joints_.fill(kin_[i], JointCommandMapper::Phase::kStandUp, q_[i], qt, qdt, f, 3 * i, out);
+    }
+    if (s >= 1.0) startStanding();
+    return out;
+  }
+
+  // Standing / walking.
+  if (mode_ == Mode::kStanding && !cmd_.isZero()) {
+    mode_ = Mode::kWalking;
+    gait_.setWalking(true);
+  }
+  if (mode_ == Mode::kWalking) {
+    zero_cmd_time_ = cmd_.isZero() ? zero_cmd_time_ + dt : 0.0;
+    gait_.setWalking(zero_cmd_time_ < config_.stop_delay);
+    std::vector<bool> landed(n);
+    for (int i = 0; i < n; ++i) landed[i] = legs_[i].mode == LegMode::kStance;
+    gait_.update(dt, landed);
+    for (int i : gait_.swingEnds())
+      if (legs_[i].mode == LegMode::kSwing) legs_[i].mode = LegMode::kSearch;
+    if (!gait_.liftOffs().empty()) onLiftOff(gait_.liftOffs(), t);
+    bool all_stance = true;
+    for (const auto& l : legs_) all_stance = all_stance && l.mode == LegMode::kStance;
+    if (!gait_.active() && all_stance) {
+      mode_ = Mode::kStanding;
+      swing_group_ = -1;
+    }
+  }
+
+  // Touchdowns: early (after early_touchdown_phase) or while searching.
+  for (int i = 0; i < n; ++i) {
+    LegInfo& l = legs_[i];
+    l.scheduled_swing = gait_.isSwing(i);
+    l.swing_phase = gait_.swingPhase(i);
+    if (l.mode == LegMode::kSwing && !l.planned_target) {
+      l.preplanned = preplannedTarget(i, gait_.swingTime(i));
+      l.trajectory.retarget(l.preplanned);
+    }
+    const bool late = l.mode == LegMode::kSearch ||
+                      (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
+    if (late && l.contact) {
+      l.mode = LegMode::kStance;
+      l.target = l.foot;
+    }
+  }
+
+  // Body trajectory (Eq. 12 corrections are added by applyPlan()).
+  const Eigen::Vector3d plane = stancePlane();
+  body_target_ = body_.update(dt, cmd_, e.position, yawOf(R), plane[0] - robot_.legs[0].foot_radius);
+
+  // CBC over the stance legs (Eq. 16-21).
+  stance_idx_.clear();
+  r_.clear();
+  const Eigen::Vector3d com = e.position + R * robot_.base_com;
+  for (int i = 0; i < n; ++i)
+    if (legs_[i].mode == LegMode::kStance) {
+      stance_idx_.push_back(i);
+      r_.push_back(legs_[i].foot - com);
+    }
+  const Vector6d b = cbc_.desiredWrench(body_target_, e);
+  cbc_.solve(b, r_, forces_);
+  for (auto& l : legs_) l.force.setZero();
+  for (size_t k = 0; k < stance_idx_.size(); ++k) legs_[stance_idx_[k]].force = forces_[k];
+
+  // Joint commands (Eq. 22-23).
+  const Eigen::Matrix3d& Rd = body_target_.rotation;
+  for (int i = 0; i < n; ++i) {
+    LegInfo& l = legs_[i];
+    const Eigen::Vector3d& hip = robot_.legs[i].hip_position;
+    Eigen::Vector3d qt, qdt, f_leg;
+    JointCommandMapper::Phase phase;
+    if (l.mode == LegMode::kStance) {
+      // Stance PD target: the support point seen from the desired body pose.
+      const Eigen::Vector3d rel = l.target - body_target_.position;
+      const Eigen::Vector3d lt = Rd.transpose() * rel - hip;
+      const Eigen::Vector3d ldt =
+          Rd.transpose() * (-body_target_.velocity - body_target_.angular_velocity.cross(rel));
+      kin_[i].inverse(lt, qt);
+      qdt = kin_[i].dlsVelocity(q_[i], ldt, config_.dls_lambda);
+      f_leg = -R.transpose() * l.force;  // Eq. 21, as the force the foot applies
+      phase = JointCommandMapper::Phase::kStance;
+      l.swing_reference = l.target;
+    } else {
+      Eigen::Vector3d p, v;
+      l.trajectory.evaluate(t - swing_start_time_[i], p, v);
+      l.target = l.trajectory.target();
+      l.swing_reference = p;
+      const Eigen::Vector3d lt = SwingImpedance::targetInLeg(R, e.position, hip, p);       // Eq. 14
+      const Eigen::Vector3d ldt =
+          SwingImpedance::targetVelocityInLeg(R, e.position, e.velocity, e.angular_velocity, p, v);
+      kin_[i].inverse(lt, qt);
+      qdt = kin_[i].dlsVelocity(q_[i], ldt, config_.dls_lambda);
+      const Eigen::Matrix3d J = kin_[i].jacobian(q_[i]);
+      f_leg = impedance_.force(lt, kin_[i].forward(q_[i]), ldt, J * qd[i]);                // Eq. 15
+      phase = JointCommandMapper::Phase::kSwing;
+    }
+    qt = kin_[i].clampToLimits(qt);
+    joints_.fill(kin_[i], phase, q_[i], qt, qdt, f_leg, 3 * i, out);
+  }
+  return out;
+}
+
+}  // namespace hexapod_control

@@ -1,0 +1,53 @@
+#include "hexapod_control/joint_command.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace hexapod_control {
+namespace {
+void check(const std::string& name, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream s;
+    s << "JointCommandMapper::Config: " << name << " = " << v << " out of range [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(s.str());
+  }
+}
+}  // namespace
+
+void JointCommandMapper::Config::validate() const {
+  check("swing_kp", swing_kp, 0, 5000);
+  check("swing_kd", swing_kd, 0, 200);
+  check("stance_kp", stance_kp, 0, 5000);
+  check("stance_kd", stance_kd, 0, 200);
+  check("stand_up_kp", stand_up_kp, 0, 5000);
+  check("stand_up_kd", stand_up_kd, 0, 200);
+  check("damping_kd", damping_kd, 0, 200);
+  check("torque_limit", torque_limit, 0.1, 1000);
+}
+
+JointCommandMapper::JointCommandMapper(const Config& config) : config_(config) { config_.validate(); }
+
+void JointCommandMapper::fill(const LegKinematics& leg, Phase phase, const Eigen::Vector3d& q,
+                              const Eigen::Vector3d& q_target, const Eigen::Vector3d& qd_target,
+                              const Eigen::Vector3d& force_leg, int offset, JointCommandData& out) const {
+  double kp = 0, kd = 0;
+  switch (phase) {
+    case Phase::kSwing: kp = config_.swing_kp; kd = config_.swing_kd; break;
+    case Phase::kStance: kp = config_.stance_kp; kd = config_.stance_kd; break;
+    case Phase::kStandUp: kp = config_.stand_up_kp; kd = config_.stand_up_kd; break;
+    case Phase::kDamping: kp = 0.0; kd = config_.damping_kd; break;
+  }
+  // Eq. 22-23: tau_ff = J^T f with f the force the foot applies.
+  Eigen::Vector3d tau = leg.jacobian(q).transpose() * force_leg;
+  if (phase == Phase::kDamping) tau.setZero();
+  for (int k = 0; k < 3; ++k) {
+    const double lim = std::min(config_.torque_limit, leg.effort()[k] > 0 ? leg.effort()[k] : config_.torque_limit);
+    out.effort[offset + k] = std::clamp(std::isfinite(tau[k]) ? tau[k] : 0.0, -lim, lim);
+    out.position[offset + k] = phase == Phase::kDamping ? q[k] : q_target[k];
+    out.velocity[offset + k] = phase == Phase::kDamping ? 0.0 : qd_target[k];
+    out.kp[offset + k] = kp;
+    out.kd[offset + k] = kd;
+  }
+}
+
+}  // namespace hexapod_control

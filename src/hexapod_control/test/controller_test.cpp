@@ -1,0 +1,115 @@
+// Controller composition without physics: stand-up reaches the nominal stance targets, walking emits one
+// foothold request per lift-off with Eq. 3 targets, plans are accepted for the current step only, torques
+// stay inside the clamp, damping mode commands kp = 0.
+#include "hexapod_control/controller.h"
+#include "test_robot.h"
+
+#include <gtest/gtest.h>
+
+using hexapod_control::Controller;
+using hexapod_control::RobotState;
+using hexapod_control::VelocityCommand;
+
+namespace {
+RobotState nominalState(const Controller& c) {
+  const auto& robot = hexapod_control::test::robot();
+  RobotState s;
+  s.position = Eigen::Vector3d(0, 0, 0.25);
+  s.q.setZero(robot.numJoints());
+  s.qd.setZero(robot.numJoints());
+  s.contacts.resize(robot.numLegs());
+  for (int i = 0; i < robot.numLegs(); ++i) {
+    Eigen::Vector3d q;
+    c.kinematics(i).inverse(c.nominalFoot(i) - robot.legs[i].hip_position, q);
+    s.q.segment<3>(3 * i) = q;
+    s.contacts[i].in_contact = true;
+    s.contacts[i].normal_force = 40;
+  }
+  return s;
+}
+}  // namespace
+
+TEST(Controller, StandsUpToTheNominalStance) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.5;
+  Controller c(hexapod_control::test::robot(), cfg);
+  RobotState s = nominalState(c);
+  const Eigen::VectorXd q_nominal = s.q;
+  s.q *= 0.5;  // start elsewhere
+  auto cmd = c.update(s, VelocityCommand(), 0.0);
+  EXPECT_EQ(c.mode(), Controller::Mode::kStandingUp);
+  for (int k = 1; k <= 600; ++k) {
+    if (k == 400) s.q = q_nominal;  // the robot followed the stand-up trajectory
+    cmd = c.update(s, VelocityCommand(), k * 0.001);
+  }
+  EXPECT_EQ(c.mode(), Controller::Mode::kStanding);
+  EXPECT_LT((cmd.position - q_nominal).norm(), 1e-6);
+  EXPECT_LE(cmd.effort.cwiseAbs().maxCoeff(), cfg.joints.torque_limit + 1e-12);
+  // standing: the six CBC forces carry the weight
+  double fz = 0;
+  for (const auto& l : c.legs()) fz += l.force.z();
+  EXPECT_NEAR(fz, hexapod_control::test::robot().total_mass * 9.81, 1.0);
+}
+
+TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  Controller c(hexapod_control::test::robot(), cfg);
+  std::vector<hexapod_control::FootholdRequestData> reqs;
+  c.setFootholdRequestCallback([&](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
+  RobotState s = nominalState(c);
+  c.update(s, VelocityCommand(), 0.0);
+  VelocityCommand v;
+  v.vx = 0.2;
+  double t = 0.0;
+  for (int k = 0; k < 5; ++k) c.update(s, v, t += 0.001);
+  ASSERT_EQ(c.mode(), Controller::Mode::kWalking);
+  ASSERT_EQ(reqs.size(), 1u);
+  EXPECT_EQ(reqs[0].swing_group, 0);
+  EXPECT_EQ(reqs[0].legs, (std::vector<int>{0, 2, 4}));
+  for (size_t k = 0; k < 3; ++k) {
+    const int i = reqs[0].legs[k];
+    const Eigen::Vector3d nominal = s.position + c.nominalFoot(i);
+    // Eq. 3 at lift-off with v = 0: nominal + T_sw * v_d (v_d still ramping: between 0 and 0.2)
+    EXPECT_GE(reqs[0].preplanned[k].x() - nominal.x(), -1e-9);
+    EXPECT_LE(reqs[0].preplanned[k].x() - nominal.x(), cfg.gait.swing_duration * 0.2 + 1e-9);
+    EXPECT_NEAR(reqs[0].preplanned[k].y(), nominal.y(), 1e-9);
+  }
+  std::vector<Eigen::Vector3d> plan = reqs[0].preplanned;
+  for (auto& p : plan) p.x() += 0.03;
+  EXPECT_FALSE(c.applyPlan(reqs[0].step_id + 1, reqs[0].legs, plan));
+  EXPECT_TRUE(c.applyPlan(reqs[0].step_id, reqs[0].legs, plan));
+  EXPECT_EQ(c.plannedSteps(), 1u);
+  for (int i : reqs[0].legs) {
+    EXPECT_TRUE(c.legs()[i].planned_target);
+    EXPECT_NEAR(c.legs()[i].target.x(), plan[i / 2].x(), 1e-12);
+  }
+  // the planned target stays fixed for the swing (Eq. 3 no longer recomputes it)
+  for (int k = 0; k < 100; ++k) c.update(s, v, t += 0.001);
+  for (int i : reqs[0].legs) EXPECT_NEAR(c.legs()[i].target.x(), plan[i / 2].x(), 1e-12);
+}
+
+TEST(Controller, DampingCommandsNoStiffness) {
+  Controller c(hexapod_control::test::robot(), Controller::Config{});
+  RobotState s = nominalState(c);
+  c.update(s, VelocityCommand(), 0.0);
+  c.setDamping(true);
+  const auto cmd = c.update(s, VelocityCommand(), 0.001);
+  EXPECT_EQ(c.mode(), Controller::Mode::kDamping);
+  EXPECT_EQ(cmd.kp.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(cmd.kd.minCoeff(), 0.0);
+  EXPECT_EQ(cmd.effort.cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Controller, NonFiniteCommandIsZeroedAndLimitsClamp) {
+  Controller c(hexapod_control::test::robot(), Controller::Config{});
+  RobotState s = nominalState(c);
+  VelocityCommand v;
+  v.vx = std::numeric_limits<double>::quiet_NaN();
+  v.vy = 5.0;
+  v.yaw_rate = -9.0;
+  c.update(s, v, 0.0);
+  EXPECT_EQ(c.clampedCommand().vx, 0.0);
+  EXPECT_EQ(c.clampedCommand().vy, c.config().max_vy);
+  EXPECT_EQ(c.clampedCommand().yaw_rate, -c.config().max_yaw_rate);
+}

@@ -1,0 +1,130 @@
+// Gait scheduler: tripod phases against the hand-derived timeline, the touchdown-wait rule, stop/start,
+// and a wave-gait table as configuration.
+#include "hexapod_control/gait_scheduler.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using hexapod_control::GaitScheduler;
+
+namespace {
+const std::vector<bool> kAllLanded(6, true);
+const std::vector<int> kA{0, 2, 4}, kB{1, 3, 5};
+}  // namespace
+
+TEST(GaitScheduler, TripodPhasesFollowTheTimeline) {
+  GaitScheduler::Config c;
+  c.swing_duration = 0.4;
+  c.stance_duration = 0.4;
+  c.wait_for_touchdown = false;
+  GaitScheduler g(c, 6);
+  g.setWalking(true);
+  const double dt = 0.001;
+  // t in (0, 0.4): A swings with phase t / 0.4; t in (0.4, 0.8): B swings.
+  std::vector<int> lifts;
+  for (int k = 1; k <= 1600; ++k) {
+    g.update(dt, kAllLanded);
+    const double t = k * dt;
+    for (int i : g.liftOffs()) lifts.push_back(i);
+    const double cyc = std::fmod(t, 0.8);
+    if (std::abs(cyc - 0.4) < 2 * dt || cyc < 2 * dt || cyc > 0.8 - 2 * dt) continue;  // at the events
+    const bool a_swing = cyc < 0.4;
+    for (int i : kA) {
+      EXPECT_EQ(g.isSwing(i), a_swing) << "t=" << t;
+      if (a_swing) {
+        EXPECT_NEAR(g.swingPhase(i), cyc / 0.4, 1e-6);
+        EXPECT_NEAR(g.swingTime(i), cyc, 1e-6);
+      }
+    }
+    for (int i : kB) {
+      EXPECT_EQ(g.isSwing(i), !a_swing) << "t=" << t;
+      if (!a_swing) {
+        EXPECT_NEAR(g.swingPhase(i), (cyc - 0.4) / 0.4, 1e-6);
+      }
+    }
+  }
+  // lift-off events at t = 0, 0.4, 0.8, 1.2 and 1.6 s, three legs each
+  EXPECT_EQ(lifts.size(), 15u);
+  EXPECT_EQ(g.stepCount(), 5u);
+}
+
+TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
+  GaitScheduler::Config c;
+  c.swing_duration = 0.3;
+  c.stance_duration = 0.3;
+  c.max_touchdown_wait = 0.1;
+  GaitScheduler g(c, 6);
+  g.setWalking(true);
+  std::vector<bool> landed(6, true);
+  const double dt = 0.001;
+  for (int k = 0; k < 300; ++k) {
+    for (int i : kA) landed[i] = !g.isSwing(i);
+    g.update(dt, landed);
+  }
+  // A's scheduled swing ended at 0.3 s; keep leg 2 "in the air": B must not lift for 0.1 s.
+  landed = std::vector<bool>(6, true);
+  landed[2] = false;
+  int held = 0;
+  for (int k = 0; k < 200 && !g.isSwing(1); ++k) {
+    g.update(dt, landed);
+    ++held;
+  }
+  EXPECT_NEAR(held * dt, 0.1, 2.5 * dt);
+  EXPECT_TRUE(g.isSwing(1) && g.isSwing(3) && g.isSwing(5));
+  EXPECT_FALSE(g.isSwing(0) || g.isSwing(2) || g.isSwing(4));
+
+  // And with every foot down, B lifts right at the event.
+  GaitScheduler g2(c, 6);
+  g2.setWalking(true);
+  int k = 0;
+  for (; k < 1000 && !g2.isSwing(1); ++k) g2.update(dt, kAllLanded);
+  EXPECT_NEAR(k * dt, 0.3, 1.5 * dt);
+}
+
+TEST(GaitScheduler, StopFinishesTheSwingThenHolds) {
+  GaitScheduler::Config c;
+  GaitScheduler g(c, 6);
+  g.setWalking(true);
+  g.update(0.1, kAllLanded);
+  EXPECT_TRUE(g.isSwing(0));
+  g.setWalking(false);
+  for (int k = 0; k < 100; ++k) g.update(0.01, kAllLanded);
+  for (int i = 0; i < 6; ++i) EXPECT_FALSE(g.isSwing(i));
+  EXPECT_FALSE(g.active());
+  const unsigned steps = g.stepCount();
+  g.setWalking(true);
+  g.update(0.01, kAllLanded);
+  EXPECT_EQ(g.stepCount(), steps + 1);  // B lifts at once on restart
+  EXPECT_TRUE(g.isSwing(1));
+}
+
+TEST(GaitScheduler, WaveGaitIsAConfiguration) {
+  GaitScheduler::Config c;
+  c.swing_duration = 0.2;
+  c.stance_duration = 1.0;  // cycle 1.2 s, one leg at a time
+  c.wait_for_touchdown = false;
+  c.lift_off_phase = {0.0, 1.0 / 6, 2.0 / 6, 3.0 / 6, 4.0 / 6, 5.0 / 6};
+  GaitScheduler g(c, 6);
+  g.setWalking(true);
+  for (int k = 1; k <= 1200; ++k) {
+    g.update(0.001, kAllLanded);
+    int swinging = 0;
+    for (int i = 0; i < 6; ++i) swinging += g.isSwing(i);
+    EXPECT_LE(swinging, 1);
+    const double t = k * 0.001;
+    const int expect = static_cast<int>(std::floor(t / 0.2 + 1e-9));
+    if (std::abs(t / 0.2 - std::round(t / 0.2)) > 0.01 && expect < 6) {
+      EXPECT_TRUE(g.isSwing(expect)) << t;
+    }
+  }
+}
+
+TEST(GaitScheduler, ValidateRejectsBadTables) {
+  GaitScheduler::Config c;
+  c.lift_off_phase = {0, 0.5, 0};
+  EXPECT_THROW(c.validate(6), std::invalid_argument);
+  c = GaitScheduler::Config();
+  c.swing_duration = -1;
+  EXPECT_THROW(c.validate(6), std::invalid_argument);
+}
