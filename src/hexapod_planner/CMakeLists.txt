@@ -8,8 +8,64 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_perception)
+find_package(catkin REQUIRED COMPONENTS
+  message_generation std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib)
+# Only hexapod_perception's message headers are used (ElevationMap). Finding it as a catkin component
+# would also pull its libraries, which fails whenever that package is rebuilt concurrently; its headers
+# are all we need (package.xml still orders the build after it).
+find_path(HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR hexapod_perception/ElevationMap.h
+  PATHS ${CMAKE_PREFIX_PATH} PATH_SUFFIXES include REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(NLopt REQUIRED)  # Debian libnlopt-cxx-dev: imported target NLopt::nlopt_cxx
+
 add_message_files(FILES FootholdRequest.msg FootholdPlan.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_perception)
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib
+  DEPENDS EIGEN3)
+
+# ---------------------------------------------------------------- ROS-free core (Eigen + NLopt only)
+add_library(${PROJECT_NAME}_core
+  src/grid_layer.cpp
+  src/ndci_costmap.cpp
+  src/foothold_optimizer.cpp
+  src/solvers.cpp
+  src/synthetic_terrain.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+# libnlopt-cxx-dev ships two CMake packages named NLopt (C and C++ targets); nlopt.hpp is header-only
+# over the C API, so either target works. Prefer the C++ one when it is the one found.
+if(TARGET NLopt::nlopt_cxx)
+  target_link_libraries(${PROJECT_NAME}_core PRIVATE NLopt::nlopt_cxx)
+else()
+  target_link_libraries(${PROJECT_NAME}_core PRIVATE NLopt::nlopt)
+endif()
+
+# ---------------------------------------------------------------- ROS layer (nodelet)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodelets/foothold_planner_nodelet.cpp)
+add_library(${PROJECT_NAME}_nodelet src/nodelets/foothold_planner_nodelet.cpp src/ros/conversions.cpp)
+target_include_directories(${PROJECT_NAME}_nodelet PUBLIC include ${catkin_INCLUDE_DIRS} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+endif()
+
+# ---------------------------------------------------------------- benchmark
+add_executable(${PROJECT_NAME}_bench bench/planner_bench.cpp)
+target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core)
+
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# ---------------------------------------------------------------- tests
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(${PROJECT_NAME}_ndci_costmap_test test/ndci_costmap_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_ndci_costmap_test ${PROJECT_NAME}_core gtest_main)
+  catkin_add_gtest(${PROJECT_NAME}_foothold_optimizer_test test/foothold_optimizer_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_foothold_optimizer_test ${PROJECT_NAME}_core gtest_main)
+endif()

@@ -1,0 +1,202 @@
+// Benchmark of the planner core (issue 3): NDCI query time, one full solve per solver, the lattice
+// search baseline at map resolution and at 1 cm, objective gaps against the best found by any method,
+// and the fraction of nominal feet on an edge before/after. Own timing loop (steady_clock), prints
+// percentiles as `BENCH <name> key=value ...` lines for `make bench`.
+//
+// Map: 100 x 50 cells of 2 cm with the paper's irregular strips (0.2 m wide, 0.12 m high, Section 6);
+// edge layer = max |height difference| to the 8 neighbours. Problems: random tripods (nominal stance of
+// the launch convention, random body position, yaw +-0.3 rad, random group), every box inside the map.
+#include "hexapod_planner/foothold_optimizer.h"
+#include "hexapod_planner/ndci_costmap.h"
+#include "hexapod_planner/synthetic_terrain.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace hexapod_planner;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double kEdgeThreshold = 0.02;  // [m] J above this = "on an edge" (~ within 3 cm of a 0.12 m step)
+constexpr double kOptimalTolerance = 1e-6;
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[k];
+}
+
+std::vector<Eigen::Vector3d> tripod(const Eigen::Vector2d& body, double yaw, int group) {
+  static const double legs[6][3] = {{0.22, -0.10, -M_PI / 4}, {0.00, -0.14, -M_PI / 2}, {-0.22, -0.10, -3 * M_PI / 4},
+                                    {-0.22, 0.10, 3 * M_PI / 4}, {0.00, 0.14, M_PI / 2}, {0.22, 0.10, M_PI / 4}};
+  std::vector<Eigen::Vector3d> feet;
+  for (int k = group; k < 6; k += 2) {
+    const Eigen::Vector2d l(legs[k][0] + 0.24 * std::cos(legs[k][2]), legs[k][1] + 0.24 * std::sin(legs[k][2]));
+    feet.emplace_back(body.x() + std::cos(yaw) * l.x() - std::sin(yaw) * l.y(),
+                      body.y() + std::sin(yaw) * l.x() + std::cos(yaw) * l.y(), 0.0);
+  }
+  return feet;
+}
+
+struct Method {
+  std::string name;
+  FootholdOptimizerConfig config;
+  std::vector<double> time_us, cost;
+  std::vector<std::vector<Eigen::Vector3d>> footholds;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int problems = argc > 1 ? std::max(100, std::atoi(argv[1])) : 10000;
+  GridGeometry g;
+  g.resolution = 0.02;
+  g.rows = 100;
+  g.cols = 50;
+  const GridLayer elevation = makeBoxElevation(g, makeStrips(g, 7, std::getenv("BENCH_MAX_YAW") ? std::atof(std::getenv("BENCH_MAX_YAW")) : 0.25));
+  const GridLayer edge = edgeMapFromElevation(elevation);
+  NdciConfig ndci;
+  if (std::getenv("BENCH_SIGMA")) ndci.sigma_x_cells = ndci.sigma_y_cells = std::atof(std::getenv("BENCH_SIGMA"));
+  const NdciCostmap costmap(edge, ndci);
+  const FootholdOptimizerConfig defaults;
+
+  // ------------------------------------------------------------------ one J + grad J query
+  {
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> ux(0.0, g.rows * g.resolution), uy(0.0, g.cols * g.resolution);
+    constexpr int kBatch = 16;
+    std::vector<Eigen::Vector2d> pts(200000);
+    for (auto& p : pts) p = {ux(rng), uy(rng)};
+    std::vector<double> ns;
+    double sink = 0.0;
+    for (int rep = 0; rep < 2; ++rep) {  // first pass warms caches
+      ns.clear();
+      for (std::size_t k = 0; k + kBatch <= pts.size(); k += kBatch) {
+        const auto t0 = Clock::now();
+        for (int b = 0; b < kBatch; ++b) {
+          double gx, gy;
+          sink += costmap.evaluate(pts[k + b].x(), pts[k + b].y(), &gx, &gy) + gx + gy;
+        }
+        ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / kBatch);
+      }
+    }
+    std::printf("BENCH planner.query median_ns=%.1f p99_ns=%.1f\n", percentile(ns, 0.5), percentile(ns, 0.99));
+    std::printf("INFO query: %zu batches of %d random points (time per query = batch time / %d), sink %.3f\n", ns.size(),
+                kBatch, kBatch, sink);
+  }
+
+  // ------------------------------------------------------------------ problems
+  std::vector<std::vector<Eigen::Vector3d>> requests;
+  {
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> ux(0.0, g.rows * g.resolution), uy(0.0, g.cols * g.resolution);
+    std::uniform_real_distribution<double> uyaw(-0.3, 0.3);
+    const double m = defaults.max_adjustment;
+    while (static_cast<int>(requests.size()) < problems) {
+      auto feet = tripod({ux(rng), uy(rng)}, uyaw(rng), static_cast<int>(rng() % 2));
+      bool inside = true;
+      for (const auto& p : feet)
+        for (double dx : {-m, m})
+          for (double dy : {-m, m}) inside = inside && g.contains(p.head<2>() + Eigen::Vector2d(dx, dy));
+      if (inside) requests.push_back(feet);
+    }
+  }
+
+  std::vector<Method> methods;
+  for (SolverType t : allSolvers()) {
+    if (t == SolverType::kGrid) continue;
+    Method local{toString(t), defaults, {}, {}, {}};
+    local.config.solver = t;
+    local.config.seed_step = 0.0;  // purely local from h_pre
+    methods.push_back(local);
+    Method seeded{toString(t) + "_seeded", defaults, {}, {}, {}};
+    seeded.config.solver = t;
+    seeded.config.seed_step = -1.0;  // + lattice seed at map resolution
+    methods.push_back(seeded);
+  }
+  Method grid_map{"grid.map_resolution", defaults, {}, {}, {}};
+  grid_map.config.solver = SolverType::kGrid;
+  grid_map.config.grid_step = g.resolution;
+  methods.push_back(grid_map);
+  Method grid_1cm{"grid.1cm", defaults, {}, {}, {}};
+  grid_1cm.config.solver = SolverType::kGrid;
+  grid_1cm.config.grid_step = 0.01;
+  methods.push_back(grid_1cm);
+  Method def{"default", defaults, {}, {}, {}};
+  methods.push_back(def);
+
+  int failures = 0;
+  for (Method& method : methods) {
+    FootholdOptimizer opt(method.config);
+    for (int k = 0; k < 200; ++k) opt.solve(costmap, &elevation, requests[k]);  // warm-up
+    for (const auto& feet : requests) {
+      const auto t0 = Clock::now();
+      const FootholdResult res = opt.solve(costmap, &elevation, feet);
+      method.time_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      method.cost.push_back(res.cost_after);
+      method.footholds.push_back(res.footholds);
+      if (res.status != FootholdStatus::kOk && res.status != FootholdStatus::kMaxIterations) ++failures;
+    }
+  }
+
+  std::vector<double> best(requests.size(), 1e300);
+  for (const Method& m : methods)
+    for (std::size_t k = 0; k < requests.size(); ++k) best[k] = std::min(best[k], m.cost[k]);
+  double best_sum = 0.0;
+  for (double b : best) best_sum += b;
+
+  auto stats = [&](const Method& m, double* gap, double* rate) {
+    double sum = 0.0;
+    int optimal = 0;
+    for (std::size_t k = 0; k < requests.size(); ++k) {
+      sum += m.cost[k] - best[k];
+      if (m.cost[k] <= best[k] + kOptimalTolerance) ++optimal;
+    }
+    *gap = sum / best_sum;
+    *rate = double(optimal) / requests.size();
+  };
+  for (const Method& m : methods) {
+    double gap, rate;
+    stats(m, &gap, &rate);
+    if (m.name.rfind("grid.", 0) == 0) {
+      std::printf("BENCH planner.%s median_us=%.2f gap=%.5f\n", m.name.c_str(), percentile(m.time_us, 0.5), gap);
+      std::printf("INFO planner.%s p99_us=%.2f optimal_rate=%.4f\n", m.name.c_str(), percentile(m.time_us, 0.99), rate);
+    } else {
+      std::printf("BENCH planner.solve.%s median_us=%.2f p99_us=%.2f gap=%.5f optimal_rate=%.4f\n", m.name.c_str(),
+                  percentile(m.time_us, 0.5), percentile(m.time_us, 0.99), gap, rate);
+    }
+  }
+
+  // Feet on an edge (J above the threshold) at the nominal footholds and after the default solver.
+  const Method& chosen = methods.back();
+  int before = 0, after = 0, total = 0, moving = 0;
+  std::vector<double> moving_us;
+  for (std::size_t k = 0; k < requests.size(); ++k) {
+    bool any = false;
+    for (std::size_t i = 0; i < requests[k].size(); ++i) {
+      const double jb = costmap.evaluate(requests[k][i].head<2>());
+      before += jb > kEdgeThreshold;
+      after += costmap.evaluate(chosen.footholds[k][i].head<2>()) > kEdgeThreshold;
+      any = any || jb > 0.0;
+      ++total;
+    }
+    if (any) {
+      ++moving;
+      moving_us.push_back(chosen.time_us[k]);
+    }
+  }
+  std::printf("BENCH planner.edge_feet before=%.4f after=%.4f\n", double(before) / total, double(after) / total);
+  std::printf("INFO default solver = %s (seed_step %.3f); %d problems, %d with a foot where J > 0 (default: median %.2f us, "
+              "p99 %.2f us on those); mean best objective %.6f; edge threshold J > %.3f m; failures %d\n",
+              toString(defaults.solver).c_str(), defaults.seed_step, problems, moving, percentile(moving_us, 0.5),
+              percentile(moving_us, 0.99), best_sum / requests.size(), kEdgeThreshold, failures);
+  return 0;
+}

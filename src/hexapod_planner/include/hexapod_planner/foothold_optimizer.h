@@ -1,0 +1,193 @@
+/**
+ * @file foothold_optimizer.h
+ * @brief Bounded foothold optimisation of one tripod step (paper Section 4.2, Eq. 9-11).
+ *
+ *   h* = argmin_h  f(h) = alpha * sum_i J(h_i) + (h - h_pre)^T W (h - h_pre),      (Eq. 9)
+ *        s.t.  -dh_lim <= h - h_pre <= dh_lim (per axis),
+ *   W = beta D + gamma Q,  D = I,  Q = (n I_n - 1 1^T) (x) I_2                          (Eq. 10)
+ *
+ * with h = [h_0^T h_1^T ...]^T the horizontal footholds of the swinging group in the request's order
+ * (Eq. 6). For n = 3 feet Q is exactly the 6x6 matrix printed as Eq. 10, and dh^T Q dh is the sum of
+ * the squared pairwise differences of Eq. 11. Solvers are interchangeable behind one interface
+ * (SolverType). No ROS in this header.
+ */
+#pragma once
+
+#include "hexapod_planner/grid_layer.h"
+#include "hexapod_planner/ndci_costmap.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hexapod_planner {
+
+/// The available solvers (names as accepted by solverFromString()).
+enum class SolverType {
+  kLbfgs,   ///< "lbfgs": NLopt LD_LBFGS (bounded low-storage BFGS)
+  kSlsqp,   ///< "slsqp": NLopt LD_SLSQP
+  kMma,     ///< "mma":   NLopt LD_MMA
+  kCcsaq,   ///< "ccsaq": NLopt LD_CCSAQ
+  kLm,      ///< "lm":    projected Levenberg-Marquardt in residual form (the paper's method)
+  kGrid,    ///< "grid":  exhaustive search over the box on a lattice (baseline, exact separable shortcut)
+};
+
+/// All solver types, in the order above.
+const std::vector<SolverType>& allSolvers();
+/// "lbfgs", "slsqp", "mma", "ccsaq", "lm", "grid".
+std::string toString(SolverType type);
+/// Inverse of toString(); throws std::invalid_argument listing the allowed names.
+SolverType solverFromString(const std::string& name);
+
+/// Outcome codes; numerically identical to hexapod_planner/FootholdPlan's STATUS_* constants.
+enum class FootholdStatus : std::uint8_t {
+  kOk = 0,             ///< converged, or the start was already stationary
+  kMaxIterations = 1,  ///< iteration or time limit: the best feasible point found (never worse than h_pre)
+  kNoMap = 2,          ///< no (fresh) map: footholds = preplanned (set by the caller, e.g. the nodelet)
+  kSolverFailed = 3,   ///< solver error or non-finite values: footholds = preplanned
+  kOutOfMap = 4,       ///< a preplanned foothold lies outside the map: footholds = preplanned
+};
+
+/// Parameters of FootholdOptimizer (defaults documented; validate() checks the ranges).
+struct FootholdOptimizerConfig {
+  double alpha = 1.0;   ///< weight of the terrain cost sum_i J(h_i) in Eq. 9 [-], allowed (0, 1e3]
+  double beta = 5.0;    ///< weight of D (distance to h_pre) in Eq. 10 [1/m], allowed (0, 1e4]
+  double gamma = 2.0;   ///< weight of Q (group moves together) in Eq. 10 [1/m], allowed [0, 1e4]
+  double max_adjustment = 0.06;  ///< dh_lim of Eq. 9 per axis [m], allowed (0, 0.5]; 0.03 m proved too tight
+  SolverType solver = SolverType::kLbfgs;  ///< chosen from the benchmark (docs/planner.md)
+  int max_iterations = 200;  ///< objective evaluations (NLopt) / iterations (LM), allowed [1, 100000]
+  double max_time = 0.005;   ///< wall-time limit of one solve [s], allowed (0, 10]
+  double x_tolerance = 1e-7;  ///< absolute step tolerance [m], allowed (0, 1e-2]
+  double f_tolerance = 1e-13; ///< absolute objective-change tolerance [m], allowed [0, 1e-2]
+  /// The start is stationary (solve returns at once) if |projected grad f(h_pre)|_inf <= this [m/m].
+  /// Allowed [0, 1e-2].
+  double gradient_tolerance = 1e-10;
+  double grid_step = 0.0;  ///< lattice step of the "grid" solver [m]; <= 0: the map resolution. Allowed <= 0.1
+  /// LM residual offset c [m]: the terrain residual is r_i = sqrt(alpha (J(h_i) + c)), which keeps its
+  /// Jacobian bounded where J = 0 (c only adds a constant to f). Allowed (0, 1].
+  double lm_residual_offset = 1e-3;
+  /// Globalisation of the continuous solvers: also search the box on a lattice of this step [m] (exact,
+  /// separable, see the "grid" solver) and, if its best point beats the local optimum found from h_pre,
+  /// polish from there too. Catches the other side of an edge, which a local solver started at h_pre
+  /// cannot see. 0 disables; < 0: the map resolution. Allowed (-inf, 0.1] m. Default -1 (map resolution).
+  double seed_step = -1.0;
+
+  /// Throws std::invalid_argument naming the parameter, its value and the allowed range.
+  void validate() const;
+};
+
+/// The answer for one step.
+struct FootholdResult {
+  std::vector<Eigen::Vector3d> footholds;   ///< p*_i [m]: (h*_i, z from the elevation at h*_i, else preplanned z)
+  std::vector<Eigen::Vector3d> preplanned;  ///< p_pre,i [m], echoed
+  Eigen::VectorXd h;                        ///< h* (2n) [m]
+  double cost_before = 0.0;                 ///< f(h_pre) [m]
+  double cost_after = 0.0;                  ///< f(h*) [m]
+  int iterations = 0;                       ///< solver iterations (NLopt: objective evaluations)
+  FootholdStatus status = FootholdStatus::kSolverFailed;
+  std::string status_text;
+  SolverType solver = SolverType::kLbfgs;
+  double solve_time = 0.0;                  ///< wall time of solve() [s]
+};
+
+/**
+ * @brief The objective of Eq. 9 for one request (terrain costmap, h_pre, W, box). Cheap to build.
+ */
+class FootholdProblem {
+ public:
+  FootholdProblem(const NdciCostmap& costmap, const Eigen::VectorXd& h_pre, double alpha, double beta,
+                  double gamma, double max_adjustment);
+  int dimension() const { return static_cast<int>(h_pre_.size()); }
+  int feet() const { return dimension() / 2; }
+  /// f(h) of Eq. 9 [m]; if @p gradient is not null it receives grad f (size 2n).
+  double value(const double* h, double* gradient) const;
+  double value(const Eigen::VectorXd& h) const { return value(h.data(), nullptr); }
+  const NdciCostmap& costmap() const { return costmap_; }
+  const Eigen::VectorXd& hPre() const { return h_pre_; }
+  const Eigen::MatrixXd& W() const { return w_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  double alpha() const { return alpha_; }
+  double beta() const { return beta_; }
+  double gamma() const { return gamma_; }
+  double maxAdjustment() const { return max_adjustment_; }
+
+ private:
+  const NdciCostmap& costmap_;
+  Eigen::VectorXd h_pre_, lower_, upper_;
+  Eigen::MatrixXd w_;
+  double alpha_, beta_, gamma_, max_adjustment_;
+};
+
+/// W = beta D + gamma Q of Eq. 10 for @p feet feet (2 feet x 2 axes); Eq. 10 verbatim for feet = 3.
+Eigen::MatrixXd weightMatrix(int feet, double beta, double gamma);
+
+/**
+ * @brief Residual form of Eq. 9 used by the Levenberg-Marquardt solver.
+ *
+ * r(h) = [ sqrt(alpha (J(h_i) + c)) for each foot i ;  L (h - h_pre) ] with W = L^T L, so that
+ * |r(h)|^2 = f(h) + n alpha c (a constant shift: same minimiser). The Jacobian is analytic:
+ * dr_i/dh_i = alpha grad J(h_i) / (2 r_i), and the lower block is L.
+ * @param l upper-triangular factor with W = L^T L (2n x 2n)
+ * @param c residual offset [m] > 0 (FootholdOptimizerConfig::lm_residual_offset)
+ * @return |r|^2, NaN if any value is not finite
+ */
+double lmResiduals(const FootholdProblem& problem, const Eigen::MatrixXd& l, double c, const Eigen::VectorXd& h,
+                   Eigen::VectorXd& r, Eigen::MatrixXd& jacobian);
+
+/// What a backend reports; the optimizer turns it into a FootholdResult.
+struct SolverOutcome {
+  FootholdStatus status = FootholdStatus::kSolverFailed;
+  const char* text = "not run";
+  int iterations = 0;
+};
+
+/// One solver behind the common interface. Built once, reused across solves (not thread-safe).
+class FootholdSolver {
+ public:
+  virtual ~FootholdSolver() = default;
+  /// Minimise problem.value over the box starting from (and returning in) @p h, which is h_pre on entry.
+  virtual SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
+                              Eigen::VectorXd& h) = 0;
+};
+
+/// Factory for the backend of @p type.
+std::unique_ptr<FootholdSolver> makeSolver(SolverType type);
+
+/**
+ * @brief Solves Eq. 9 for one swing group with the configured solver.
+ *
+ * Guarantees: the result is within the box, finite and never worse than h_pre (else the preplanned
+ * footholds are returned with status kSolverFailed). A start with J(h_pre,i) = 0 for every foot is the
+ * global optimum (f >= 0 = f(h_pre)) and returns at once; so does a stationary start without seeding.
+ * Not thread-safe (the solver objects are reused); use one instance per thread.
+ */
+class FootholdOptimizer {
+ public:
+  /// @throws std::invalid_argument if @p config is invalid.
+  explicit FootholdOptimizer(const FootholdOptimizerConfig& config);
+  ~FootholdOptimizer();
+
+  /**
+   * @param costmap NDCI costmap of the edge layer
+   * @param elevation elevation layer for z (may be null: z = preplanned z)
+   * @param preplanned p_pre,i of the swinging feet [m] (any number >= 1; 3 for a tripod)
+   * @param max_adjustment dh_lim [m] for this step; <= 0: config().max_adjustment
+   */
+  FootholdResult solve(const NdciCostmap& costmap, const GridLayer* elevation,
+                       const std::vector<Eigen::Vector3d>& preplanned, double max_adjustment = 0.0);
+
+  const FootholdOptimizerConfig& config() const { return config_; }
+
+ private:
+  FootholdOptimizerConfig config_;
+  FootholdOptimizerConfig seed_config_;  // config_ with grid_step = seed step
+  std::unique_ptr<FootholdSolver> solver_;
+  std::unique_ptr<FootholdSolver> seed_solver_;  // lattice search for the global seed (null if disabled)
+};
+
+}  // namespace hexapod_planner

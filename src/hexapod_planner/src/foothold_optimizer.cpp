@@ -1,0 +1,245 @@
+#include "hexapod_planner/foothold_optimizer.h"
+
+#include "solvers.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace hexapod_planner {
+namespace {
+
+void failRange(const char* name, double value, const char* range) {
+  std::ostringstream s;
+  s << "FootholdOptimizerConfig: " << name << " = " << value << " is outside the allowed range " << range;
+  throw std::invalid_argument(s.str());
+}
+
+struct SolverName {
+  SolverType type;
+  const char* name;
+};
+constexpr SolverName kSolverNames[] = {
+    {SolverType::kLbfgs, "lbfgs"}, {SolverType::kSlsqp, "slsqp"}, {SolverType::kMma, "mma"},
+    {SolverType::kCcsaq, "ccsaq"}, {SolverType::kLm, "lm"},       {SolverType::kGrid, "grid"},
+};
+
+}  // namespace
+
+const std::vector<SolverType>& allSolvers() {
+  static const std::vector<SolverType> all = {SolverType::kLbfgs, SolverType::kSlsqp, SolverType::kMma,
+                                              SolverType::kCcsaq, SolverType::kLm,    SolverType::kGrid};
+  return all;
+}
+
+std::string toString(SolverType type) {
+  for (const SolverName& s : kSolverNames) {
+    if (s.type == type) return s.name;
+  }
+  return "unknown";
+}
+
+SolverType solverFromString(const std::string& name) {
+  std::string allowed;
+  for (const SolverName& s : kSolverNames) {
+    if (name == s.name) return s.type;
+    allowed += allowed.empty() ? s.name : std::string(", ") + s.name;
+  }
+  throw std::invalid_argument("solver = '" + name + "' is not one of {" + allowed + "}");
+}
+
+void FootholdOptimizerConfig::validate() const {
+  if (!(alpha > 0.0 && alpha <= 1e3)) failRange("alpha", alpha, "(0, 1e3]");
+  if (!(beta > 0.0 && beta <= 1e4)) failRange("beta", beta, "(0, 1e4] 1/m");
+  if (!(gamma >= 0.0 && gamma <= 1e4)) failRange("gamma", gamma, "[0, 1e4] 1/m");
+  if (!(max_adjustment > 0.0 && max_adjustment <= 0.5)) failRange("max_adjustment", max_adjustment, "(0, 0.5] m");
+  if (!(max_iterations >= 1 && max_iterations <= 100000)) failRange("max_iterations", max_iterations, "[1, 100000]");
+  if (!(max_time > 0.0 && max_time <= 10.0)) failRange("max_time", max_time, "(0, 10] s");
+  if (!(x_tolerance > 0.0 && x_tolerance <= 1e-2)) failRange("x_tolerance", x_tolerance, "(0, 1e-2] m");
+  if (!(f_tolerance >= 0.0 && f_tolerance <= 1e-2)) failRange("f_tolerance", f_tolerance, "[0, 1e-2] m");
+  if (!(gradient_tolerance >= 0.0 && gradient_tolerance <= 1e-2))
+    failRange("gradient_tolerance", gradient_tolerance, "[0, 1e-2]");
+  if (!(std::isfinite(grid_step) && grid_step <= 0.1)) failRange("grid_step", grid_step, "(-inf, 0.1] m (<= 0: map resolution)");
+  if (!(lm_residual_offset > 0.0 && lm_residual_offset <= 1.0))
+    failRange("lm_residual_offset", lm_residual_offset, "(0, 1] m");
+  if (!(std::isfinite(seed_step) && seed_step <= 0.1)) failRange("seed_step", seed_step, "(-inf, 0.1] m (0: off, < 0: map resolution)");
+  if (toString(solver) == "unknown") failRange("solver", static_cast<int>(solver), "a SolverType");
+}
+
+Eigen::MatrixXd weightMatrix(int feet, double beta, double gamma) {
+  const int n = 2 * feet;
+  Eigen::MatrixXd w = beta * Eigen::MatrixXd::Identity(n, n);  // beta D
+  for (int i = 0; i < feet; ++i) {
+    for (int j = 0; j < feet; ++j) {
+      const double q = (i == j) ? double(feet - 1) : -1.0;  // Eq. 10: 2 on the diagonal, -1 off, per axis
+      w(2 * i, 2 * j) += gamma * q;
+      w(2 * i + 1, 2 * j + 1) += gamma * q;
+    }
+  }
+  return w;
+}
+
+FootholdProblem::FootholdProblem(const NdciCostmap& costmap, const Eigen::VectorXd& h_pre, double alpha,
+                                 double beta, double gamma, double max_adjustment)
+    : costmap_(costmap),
+      h_pre_(h_pre),
+      lower_(h_pre.array() - max_adjustment),
+      upper_(h_pre.array() + max_adjustment),
+      w_(weightMatrix(static_cast<int>(h_pre.size() / 2), beta, gamma)),
+      alpha_(alpha),
+      beta_(beta),
+      gamma_(gamma),
+      max_adjustment_(max_adjustment) {}
+
+double FootholdProblem::value(const double* h, double* gradient) const {
+  const int n = feet();
+  // dh^T W dh = beta sum|dh_i|^2 + gamma (n sum|dh_i|^2 - |sum dh_i|^2)   (Eq. 10-11, per axis)
+  double f = 0.0;
+  double sum_sq = 0.0;
+  double sx = 0.0;
+  double sy = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = h[2 * i] - h_pre_[2 * i];
+    const double dy = h[2 * i + 1] - h_pre_[2 * i + 1];
+    sum_sq += dx * dx + dy * dy;
+    sx += dx;
+    sy += dy;
+    if (gradient) {
+      double gx = 0.0;
+      double gy = 0.0;
+      f += alpha_ * costmap_.evaluate(h[2 * i], h[2 * i + 1], &gx, &gy);
+      gradient[2 * i] = alpha_ * gx;
+      gradient[2 * i + 1] = alpha_ * gy;
+    } else {
+      f += alpha_ * costmap_.evaluate(h[2 * i], h[2 * i + 1], nullptr, nullptr);
+    }
+  }
+  const double a = beta_ + gamma_ * n;
+  f += a * sum_sq - gamma_ * (sx * sx + sy * sy);
+  if (gradient) {
+    for (int i = 0; i < n; ++i) {
+      gradient[2 * i] += 2.0 * (a * (h[2 * i] - h_pre_[2 * i]) - gamma_ * sx);
+      gradient[2 * i + 1] += 2.0 * (a * (h[2 * i + 1] - h_pre_[2 * i + 1]) - gamma_ * sy);
+    }
+  }
+  return f;
+}
+
+std::unique_ptr<FootholdSolver> makeSolver(SolverType type) {
+  switch (type) {
+    case SolverType::kLbfgs: return std::make_unique<detail::NloptSolver>(nlopt::LD_LBFGS);
+    case SolverType::kSlsqp: return std::make_unique<detail::NloptSolver>(nlopt::LD_SLSQP);
+    case SolverType::kMma: return std::make_unique<detail::NloptSolver>(nlopt::LD_MMA);
+    case SolverType::kCcsaq: return std::make_unique<detail::NloptSolver>(nlopt::LD_CCSAQ);
+    case SolverType::kLm: return std::make_unique<detail::LmSolver>();
+    case SolverType::kGrid: return std::make_unique<detail::GridSolver>();
+  }
+  throw std::invalid_argument("makeSolver: unknown SolverType");
+}
+
+FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerConfig& config)
+    : config_(config), seed_config_(config), solver_((config.validate(), makeSolver(config.solver))) {
+  if (config_.solver != SolverType::kGrid && config_.seed_step != 0.0) {
+    seed_solver_ = makeSolver(SolverType::kGrid);
+    seed_config_.grid_step = config_.seed_step;  // < 0: the grid solver uses the map resolution
+  }
+}
+
+FootholdOptimizer::~FootholdOptimizer() = default;
+
+FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLayer* elevation,
+                                        const std::vector<Eigen::Vector3d>& preplanned, double max_adjustment) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FootholdResult result;
+  result.solver = config_.solver;
+  result.preplanned = preplanned;
+  result.footholds = preplanned;
+  const int n = static_cast<int>(preplanned.size());
+  auto finish = [&](FootholdStatus status, const char* text) {
+    result.status = status;
+    result.status_text = text;
+    result.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  };
+  Eigen::VectorXd h_pre(2 * n);
+  for (int i = 0; i < n; ++i) h_pre.segment<2>(2 * i) = preplanned[i].head<2>();
+  result.h = h_pre;
+  if (n == 0) return finish(FootholdStatus::kSolverFailed, "no footholds in the request");
+  const double lim = max_adjustment > 0.0 ? max_adjustment : config_.max_adjustment;
+  if (!(lim <= 0.5) || !std::isfinite(lim)) return finish(FootholdStatus::kSolverFailed, "max_adjustment outside (0, 0.5] m");
+  for (const Eigen::Vector3d& p : preplanned) {
+    if (!p.head<2>().allFinite()) return finish(FootholdStatus::kSolverFailed, "non-finite preplanned foothold");
+  }
+  for (const Eigen::Vector3d& p : preplanned) {
+    if (!costmap.geometry().contains(p.head<2>())) {
+      return finish(FootholdStatus::kOutOfMap, "a preplanned foothold lies outside the map");
+    }
+  }
+
+  const FootholdProblem problem(costmap, h_pre, config_.alpha, config_.beta, config_.gamma, lim);
+  Eigen::VectorXd grad(2 * n);
+  const double f0 = problem.value(h_pre.data(), grad.data());
+  result.cost_before = f0;
+  result.cost_after = f0;
+  if (!std::isfinite(f0) || !grad.allFinite()) return finish(FootholdStatus::kSolverFailed, "non-finite objective at h_pre");
+
+  SolverOutcome outcome;
+  Eigen::VectorXd h = h_pre;
+  double j_sum = 0.0;
+  for (int i = 0; i < n; ++i) j_sum += costmap.evaluate(h_pre[2 * i], h_pre[2 * i + 1], nullptr, nullptr);
+  const bool stationary = grad.lpNorm<Eigen::Infinity>() <= config_.gradient_tolerance;
+  if (config_.solver != SolverType::kGrid && (j_sum <= 0.0 || (stationary && !seed_solver_))) {
+    // J >= 0 and the quadratic >= 0: with J(h_pre) = 0 the start is the global optimum. A stationary
+    // start (h_pre is interior, so the projected gradient is the gradient) gives a local solver nothing.
+    outcome = {FootholdStatus::kOk, "start already stationary", 0};
+  } else {
+    try {
+      if (!stationary || config_.solver == SolverType::kGrid) outcome = solver_->solve(problem, config_, h);
+      else outcome = {FootholdStatus::kOk, "start already stationary", 0};
+      if (seed_solver_ && (outcome.status == FootholdStatus::kOk || outcome.status == FootholdStatus::kMaxIterations)) {
+        const double f_local = problem.value(h);
+        Eigen::VectorXd seed = h_pre;
+        const SolverOutcome seeded = seed_solver_->solve(problem, seed_config_, seed);
+        outcome.iterations += seeded.iterations;
+        if (seeded.status == FootholdStatus::kOk && problem.value(seed) < f_local) {
+          // The lattice found a better basin: polish from its best point, keep whichever is better.
+          Eigen::VectorXd polished = seed;
+          const SolverOutcome second = solver_->solve(problem, config_, polished);
+          outcome.iterations += second.iterations;
+          const bool usable = second.status == FootholdStatus::kOk || second.status == FootholdStatus::kMaxIterations;
+          h = usable && problem.value(polished) < problem.value(seed) ? polished : seed;
+          if (usable) outcome.text = second.text;
+          if (second.status == FootholdStatus::kMaxIterations) outcome.status = second.status;
+        }
+      }
+    } catch (const std::exception&) {
+      outcome = {FootholdStatus::kSolverFailed, "solver threw an exception", 0};
+    }
+  }
+  result.iterations = outcome.iterations;
+  if (outcome.status != FootholdStatus::kOk && outcome.status != FootholdStatus::kMaxIterations) {
+    return finish(outcome.status, outcome.text);
+  }
+  if (h.size() != 2 * n || !h.allFinite()) return finish(FootholdStatus::kSolverFailed, "solver returned non-finite footholds");
+  // Remove round-off outside the box (a solver may land 1 ulp out), then verify.
+  h = h.cwiseMax(problem.lower()).cwiseMin(problem.upper());
+  const double f1 = problem.value(h);
+  if (!std::isfinite(f1)) return finish(FootholdStatus::kSolverFailed, "non-finite objective at the solution");
+  if (f1 > f0) {
+    // Never worse than h_pre: keep the preplanned footholds (not a failure: h_pre is feasible).
+    result.iterations = outcome.iterations;
+    return finish(outcome.status, "no improvement over h_pre");
+  }
+  result.h = h;
+  result.cost_after = f1;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d hi = h.segment<2>(2 * i);
+    const double z = elevation ? interpolateHeight(*elevation, hi) : std::numeric_limits<double>::quiet_NaN();
+    result.footholds[i] = {hi.x(), hi.y(), std::isfinite(z) ? z : preplanned[i].z()};
+  }
+  return finish(outcome.status, outcome.text);
+}
+
+}  // namespace hexapod_planner

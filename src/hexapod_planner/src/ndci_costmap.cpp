@@ -1,0 +1,134 @@
+#include "hexapod_planner/ndci_costmap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace hexapod_planner {
+namespace {
+constexpr int kMaxSupport = 24;  // cells per axis for sigma <= 10 cells (2*10 + 1)
+
+void failRange(const char* name, double value, const char* range) {
+  std::ostringstream s;
+  s << "NdciConfig: " << name << " = " << value << " is outside the allowed range " << range;
+  throw std::invalid_argument(s.str());
+}
+}  // namespace
+
+void NdciConfig::validate() const {
+  if (!(sigma_x_cells >= 1.0 && sigma_x_cells <= 10.0)) failRange("sigma_x_cells", sigma_x_cells, "[1, 10] cells");
+  if (!(sigma_y_cells >= 1.0 && sigma_y_cells <= 10.0)) failRange("sigma_y_cells", sigma_y_cells, "[1, 10] cells");
+  if (!(unknown_cost >= 0.0 && unknown_cost <= 10.0)) failRange("unknown_cost", unknown_cost, "[0, 10] m");
+}
+
+NdciCostmap::NdciCostmap(const GridLayer& edge, const NdciConfig& config)
+    : geometry_(edge.geometry()), config_(config) {
+  config_.validate();
+  geometry_.validate();
+  sx_ = config_.sigma_x_cells;
+  sy_ = config_.sigma_y_cells;
+  // A point whose support leaves the padded array is > sigma + 1 cells outside the map, so all of its
+  // support is outside the map and J = unknown_cost exactly there (see evaluate()).
+  pad_ = static_cast<int>(std::ceil(2.0 * std::max(sx_, sy_))) + 2;
+  padded_rows_ = geometry_.rows + 2 * pad_;
+  padded_cols_ = geometry_.cols + 2 * pad_;
+  values_.assign(static_cast<std::size_t>(padded_rows_) * padded_cols_, config_.unknown_cost);
+  for (int i = 0; i < geometry_.rows; ++i) {
+    for (int j = 0; j < geometry_.cols; ++j) {
+      const float d = edge.at(i, j);
+      values_[static_cast<std::size_t>(i + pad_) * padded_cols_ + (j + pad_)] =
+          std::isfinite(d) ? static_cast<double>(d) : config_.unknown_cost;
+    }
+  }
+  const double r = geometry_.resolution;
+  kx_ = M_PI / (2.0 * sx_ * r);
+  ky_ = M_PI / (2.0 * sy_ * r);
+  cdx_ = std::cos(M_PI / (2.0 * sx_));
+  sdx_ = std::sin(M_PI / (2.0 * sx_));
+  cdy_ = std::cos(M_PI / (2.0 * sy_));
+  sdy_ = std::sin(M_PI / (2.0 * sy_));
+}
+
+double NdciCostmap::cellValue(int i, int j) const {
+  if (i < -pad_ || j < -pad_ || i >= geometry_.rows + pad_ || j >= geometry_.cols + pad_) return config_.unknown_cost;
+  return values_[static_cast<std::size_t>(i + pad_) * padded_cols_ + (j + pad_)];
+}
+
+double NdciCostmap::evaluate(double x, double y, double* gx, double* gy) const {
+  const double r = geometry_.resolution;
+  // Continuous padded index: the centre of padded cell I sits at u = I.
+  const double u = (x - geometry_.origin.x()) / r - 0.5 + pad_;
+  const double v = (y - geometry_.origin.y()) / r - 0.5 + pad_;
+  // Support |u - I| < sigma (compact support of Eq. 1).
+  const int i_min = static_cast<int>(std::floor(u - sx_)) + 1;
+  const int i_max = static_cast<int>(std::ceil(u + sx_)) - 1;
+  const int j_min = static_cast<int>(std::floor(v - sy_)) + 1;
+  const int j_max = static_cast<int>(std::ceil(v + sy_)) - 1;
+  if (!(i_min >= 0 && j_min >= 0 && i_max < padded_rows_ && j_max < padded_cols_)) {
+    // Far outside the map (or non-finite input): every cell in the support is unknown.
+    if (gx) *gx = 0.0;
+    if (gy) *gy = 0.0;
+    if (!std::isfinite(u) || !std::isfinite(v)) return std::numeric_limits<double>::quiet_NaN();
+    return config_.unknown_cost;
+  }
+  const int nx = i_max - i_min + 1;
+  const int ny = j_max - j_min + 1;
+
+  // Kernel factors along each axis: phase a_k = pi (x - x_k) / (2 sigma_x), stepping by -pi/(2 sigma)
+  // from cell to cell (angle-addition recurrence instead of one cos/sin per cell).
+  double wx[kMaxSupport], dwx[kMaxSupport], wy[kMaxSupport], dwy[kMaxSupport];
+  double sum_wx = 0.0, sum_dwx = 0.0, sum_wy = 0.0, sum_dwy = 0.0;
+  {
+    const double a0 = (M_PI / (2.0 * sx_)) * (u - i_min);
+    double c = std::cos(a0);
+    double s = std::sin(a0);
+    for (int k = 0; k < nx; ++k) {
+      wx[k] = c * c;
+      dwx[k] = -2.0 * c * s * kx_;
+      sum_wx += wx[k];
+      sum_dwx += dwx[k];
+      const double c_next = c * cdx_ + s * sdx_;
+      s = s * cdx_ - c * sdx_;
+      c = c_next;
+    }
+  }
+  {
+    const double a0 = (M_PI / (2.0 * sy_)) * (v - j_min);
+    double c = std::cos(a0);
+    double s = std::sin(a0);
+    for (int k = 0; k < ny; ++k) {
+      wy[k] = c * c;
+      dwy[k] = -2.0 * c * s * ky_;
+      sum_wy += wy[k];
+      sum_dwy += dwy[k];
+      const double c_next = c * cdy_ + s * sdy_;
+      s = s * cdy_ - c * sdy_;
+      c = c_next;
+    }
+  }
+
+  // Value-weighted sums N = sum d w, dN/dx, dN/dy (Eq. 1-2 with d_ij weighting each kernel).
+  double n = 0.0, nxd = 0.0, nyd = 0.0;
+  for (int k = 0; k < nx; ++k) {
+    const double* row = &values_[static_cast<std::size_t>(i_min + k) * padded_cols_ + j_min];
+    double row_w = 0.0;
+    double row_d = 0.0;
+    for (int l = 0; l < ny; ++l) {
+      row_w += row[l] * wy[l];
+      row_d += row[l] * dwy[l];
+    }
+    n += wx[k] * row_w;
+    nxd += dwx[k] * row_w;
+    nyd += wx[k] * row_d;
+  }
+  // Normalisation S = sum w = (sum wx)(sum wy) > 0 for sigma >= 1 cell; quotient rule for the gradient.
+  const double s_total = sum_wx * sum_wy;
+  const double j_value = n / s_total;
+  if (gx) *gx = (nxd - j_value * sum_dwx * sum_wy) / s_total;
+  if (gy) *gy = (nyd - j_value * sum_wx * sum_dwy) / s_total;
+  return j_value;
+}
+
+}  // namespace hexapod_planner

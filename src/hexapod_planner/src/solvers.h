@@ -1,0 +1,62 @@
+// Internal: the solver backends behind FootholdSolver (not installed).
+#pragma once
+
+#include "hexapod_planner/foothold_optimizer.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <nlopt.hpp>
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+namespace hexapod_planner {
+namespace detail {
+
+/// NLopt gradient-based algorithm with box bounds. The nlopt::opt object is built once per dimension.
+class NloptSolver : public FootholdSolver {
+ public:
+  explicit NloptSolver(nlopt::algorithm algorithm) : algorithm_(algorithm) {}
+  SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
+                      Eigen::VectorXd& h) override;
+
+ private:
+  static double objective(unsigned n, const double* x, double* grad, void* data);
+  nlopt::algorithm algorithm_;
+  std::unique_ptr<nlopt::opt> opt_;
+  unsigned dimension_ = 0;
+  std::vector<double> x_, lower_, upper_, best_x_;
+  const FootholdProblem* problem_ = nullptr;
+  double best_f_ = 0.0;
+  int evaluations_ = 0;
+  bool non_finite_ = false;
+};
+
+/// Projected Levenberg-Marquardt on the residual form of Eq. 9 (see docs/planner.md).
+class LmSolver : public FootholdSolver {
+ public:
+  SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
+                      Eigen::VectorXd& h) override;
+
+ private:
+  Eigen::MatrixXd l_;  // W = L^T L (upper-triangular Cholesky factor)
+  int l_feet_ = -1;
+  double l_beta_ = 0.0, l_gamma_ = 0.0;
+  Eigen::VectorXd r_, r_new_, g_, x_new_, step_;
+  Eigen::MatrixXd jac_, jac_new_, hess_;
+};
+
+/// Exhaustive lattice search over the box with the exact separable shortcut (min-plus convolutions).
+class GridSolver : public FootholdSolver {
+ public:
+  SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
+                      Eigen::VectorXd& h) override;
+
+ private:
+  std::vector<std::vector<double>> cost_;    // per foot: c_i over the (2K+1)^2 lattice
+  std::vector<std::vector<double>> levels_;  // min-plus partial sums
+};
+
+}  // namespace detail
+}  // namespace hexapod_planner
