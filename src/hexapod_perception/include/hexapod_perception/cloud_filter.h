@@ -1,0 +1,77 @@
+#pragma once
+/// @file cloud_filter.h
+/// @brief Depth-cloud pre-processing of paper Section 3.2 ("spliced and filtered ... compressed,
+///        sampled"): NaN removal, depth-range limit, transform into the map frame, crop to the map
+///        region and height band around the robot, voxel down-sampling at the map resolution.
+///        Every stage is a PCL filter; this class only orders them and reuses the buffers.
+#include <cstddef>
+#include <cstdint>
+
+#include <Eigen/Geometry>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "hexapod_perception/config_error.h"
+
+namespace hexapod_perception {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+/// Parameters of CloudFilter. Distances in metres.
+struct CloudFilterConfig {
+  double min_depth = 0.1;   ///< optical-axis depth below which points are dropped [m] (sensor min range)
+  double max_depth = 3.0;   ///< optical-axis depth beyond which points are dropped [m] (noise grows ~ d^2)
+  double voxel_size = 0.02; ///< PCL VoxelGrid leaf [m]; 0 disables down-sampling. Equal to the map
+                            ///< resolution so one centroid lands in each OctoMap voxel.
+  /// Throws ConfigError naming the first bad parameter.
+  void validate() const;
+};
+
+/// Axis-aligned box in the map frame [m] (the region the map keeps, see TerrainMap::keepBox()).
+struct Box3 {
+  Eigen::Vector3f min{0, 0, 0};
+  Eigen::Vector3f max{0, 0, 0};
+  bool contains(const Eigen::Vector3f& p) const {
+    return (p.array() >= min.array()).all() && (p.array() < max.array()).all();
+  }
+};
+
+/// Point counts after each stage of CloudFilter::apply.
+struct FilterCounts {
+  std::size_t input = 0;      ///< points in the raw cloud (incl. NaN)
+  std::size_t finite = 0;     ///< after NaN removal
+  std::size_t in_range = 0;   ///< after the depth limits
+  std::size_t in_region = 0;  ///< after the crop to the map region / height band
+  std::size_t output = 0;     ///< after voxel down-sampling
+};
+
+/// Copies x,y,z of a packed float32 point buffer (sensor_msgs/PointCloud2 layout) into `out`.
+/// Keeps NaNs (removed by CloudFilter). Kept ROS-free so the benchmark measures the same code.
+/// @param data        first byte of the first point
+/// @param num_points  width*height
+/// @param point_step  bytes per point
+/// @param x_offset,y_offset,z_offset byte offsets of the float32 x, y, z fields
+void unpackXYZ(const std::uint8_t* data, std::size_t num_points, std::size_t point_step,
+               std::size_t x_offset, std::size_t y_offset, std::size_t z_offset, Cloud& out);
+
+/// The filter chain. Not thread-safe (reuses internal buffers); one instance per input stream.
+class CloudFilter {
+ public:
+  explicit CloudFilter(const CloudFilterConfig& config);
+
+  /// Filters a cloud given in the sensor's optical frame (z = depth).
+  /// @param in            raw cloud, optical frame [m]
+  /// @param map_T_sensor  pose of the sensor in the map frame
+  /// @param region        keep only points inside this map-frame box (map region x height band)
+  /// @param out           filtered, down-sampled cloud in the map frame [m]
+  FilterCounts apply(const Cloud& in, const Eigen::Isometry3f& map_T_sensor, const Box3& region,
+                     Cloud& out);
+
+  const CloudFilterConfig& config() const { return config_; }
+
+ private:
+  CloudFilterConfig config_;
+  Cloud::Ptr finite_, ranged_, transformed_, cropped_;
+};
+
+}  // namespace hexapod_perception

@@ -1,0 +1,197 @@
+#pragma once
+/// @file terrain_map.h
+/// @brief The spliced terrain map of paper Section 3.2: an octomap::OcTree at the map resolution,
+///        updated with hits at the (down-sampled) cloud points and misses along the camera rays
+///        (free-space clearing), bounded to a box around the robot, plus a column index that lets
+///        the elevation grid be read without expanding or iterating the tree.
+///
+/// Insertion modes (chosen by measurement, see docs/perception.md and hexapod_perception_bench):
+///  - kFullRays:      OcTree::insertPointCloud, one ray per point (octomap_server's behaviour).
+///  - kDiscretized:   OcTree::insertPointCloud(discretize = true), one ray per distinct end voxel.
+///  - kClippedCarve:  rays clipped to the kept box, traversed with a 3-D DDA in key space into a
+///                    reused dense stamp grid (de-duplication without hashing), optionally stopped
+///                    early where they merge with already carved rays, and written into the tree
+///                    in spatial order through a cached root-to-leaf path (no per-voxel descent
+///                    from the root, no per-update inner-node refresh).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <octomap/OcTree.h>
+
+#include "hexapod_perception/cloud_filter.h"
+#include "hexapod_perception/config_error.h"
+
+namespace hexapod_perception {
+
+enum class InsertMode { kFullRays, kDiscretized, kClippedCarve };
+
+/// "full_rays" | "discretized" | "clipped_carve"; throws ConfigError otherwise.
+InsertMode insertModeFromString(const std::string& name);
+std::string toString(InsertMode mode);
+
+/// Parameters of TerrainMap. Distances in metres, heights relative to base_link's z.
+struct TerrainMapConfig {
+  double resolution = 0.02;  ///< voxel edge [m] (= elevation grid cell, paper: 2 cm)
+  double prob_hit = 0.7;     ///< OctoMap sensor model: P(occupied | hit)
+  double prob_miss = 0.4;    ///< OctoMap sensor model: P(occupied | ray passes)
+  double clamp_min = 0.12;   ///< lower clamping probability (bounds how long free space is remembered)
+  double clamp_max = 0.97;   ///< upper clamping probability (bounds how fast obstacles can be cleared)
+  double occupancy_threshold = 0.5;  ///< P above which a voxel counts as occupied
+  InsertMode mode = InsertMode::kClippedCarve;
+  bool carve_free_space = true;  ///< false: hits only (like elevation_mapping's raw map)
+  /// kClippedCarve only: stop walking a ray (from its end point back to the sensor) after this many
+  /// consecutive voxels already carved by other rays in the same cloud; 0 = walk every ray fully.
+  int merge_stop_voxels = 0;
+  double max_range = 4.0;    ///< rays longer than this are clipped (kFull/kDiscretized) [m]
+  double keep_half_size = 2.5;  ///< half edge of the x-y box kept around the robot [m]
+  double band_min = -0.6;    ///< lowest kept height relative to base_link [m]
+  double band_max = 0.4;     ///< highest kept height relative to base_link [m]
+  double crop_distance = 0.25;  ///< re-crop (and prune) when the robot moved this far [m]
+  int crop_every = 90;       ///< ... or after this many insertions
+  double height_gain = 0.3;  ///< weight of a new cloud's voxel centroid in a voxel's height estimate
+  /// Throws ConfigError naming the first bad parameter.
+  void validate() const;
+};
+
+/// Per-call statistics of TerrainMap::insert.
+struct InsertStats {
+  std::size_t points = 0;          ///< end points offered
+  std::size_t occupied_voxels = 0; ///< distinct voxels updated as hit
+  std::size_t free_voxels = 0;     ///< distinct voxels updated as miss
+  std::size_t ray_steps = 0;       ///< voxels visited by the ray traversal (kClippedCarve)
+  bool cropped = false;            ///< the map was cropped/pruned in this call
+  double insert_ms = 0.0;          ///< tree update [ms]
+  double crop_ms = 0.0;            ///< crop + prune [ms] (0 if not cropped)
+};
+
+/// One occupied voxel in a column: its z key and its refined height (running mean of the cloud
+/// centroids that hit it) [m]. The refinement is what makes a flat floor come out within a few mm
+/// although the voxels are 2 cm tall.
+struct ColumnCell {
+  std::uint16_t kz;
+  float z;
+};
+
+/// Occupied voxels by (kx, ky). An entry exists iff the voxel's leaf is occupied in the tree;
+/// TerrainMap keeps this invariant on every occupancy transition, crop and clear.
+class ColumnIndex {
+ public:
+  static std::uint32_t columnKey(std::uint16_t kx, std::uint16_t ky) {
+    return (static_cast<std::uint32_t>(kx) << 16) | ky;
+  }
+  /// Inserts or refines the cell (kx, ky, kz) with a new height sample z [m], weight `gain`.
+  void upsert(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z, float gain);
+  /// Inserts (kx, ky, kz) with height z if absent (keeps an existing height).
+  void insertIfAbsent(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z);
+  void remove(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz);
+  /// nullptr if the column holds no occupied voxel.
+  const std::vector<ColumnCell>* column(std::uint16_t kx, std::uint16_t ky) const;
+  /// Removes every column with kx outside [kx_min, kx_max] or ky outside [ky_min, ky_max].
+  void cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min, std::uint16_t ky_max);
+  void clear() { columns_.clear(); }
+  std::size_t numColumns() const { return columns_.size(); }
+  std::size_t numCells() const;
+  std::size_t memoryBytes() const;
+
+ private:
+  std::unordered_map<std::uint32_t, std::vector<ColumnCell>> columns_;
+};
+
+/// octomap::OcTree with the two operations OctoMap lacks: a path-cached lazy leaf update for
+/// spatially ordered batches, and an x-y crop that deletes whole sub-trees.
+class BoundedOcTree : public octomap::OcTree {
+ public:
+  explicit BoundedOcTree(double resolution) : octomap::OcTree(resolution) {}
+
+  /// Root-to-leaf path of the previous update; valid while only updateCached() modifies the tree.
+  struct PathCache {
+    octomap::OcTreeNode* nodes[17];
+    octomap::OcTreeKey key;
+    unsigned depth = 0;  ///< deepest valid entry of nodes[]
+    bool valid = false;
+  };
+  /// Adds `log_odds_delta` to the leaf at `key` (clamped), creating or expanding nodes as needed,
+  /// without refreshing inner nodes (call updateInnerOccupancy() before reading them).
+  /// Skips the descent below a pruned node already clamped in the update's direction.
+  /// @param was_occupied,is_occupied leaf occupancy before/after the update
+  void updateCached(const octomap::OcTreeKey& key, float log_odds_delta, PathCache& cache,
+                    bool& was_occupied, bool& is_occupied);
+  /// Deletes every node whose x-y footprint lies entirely outside the key box (inclusive bounds).
+  /// Returns the number of deleted nodes.
+  std::size_t cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min,
+                     std::uint16_t ky_max);
+
+ private:
+  std::size_t cropRecurs(octomap::OcTreeNode* node, unsigned depth, std::uint16_t x0,
+                         std::uint16_t y0, std::uint16_t kx_min, std::uint16_t kx_max,
+                         std::uint16_t ky_min, std::uint16_t ky_max);
+};
+
+/// The bounded, probabilistic terrain map plus its column index.
+/// Not internally synchronised: the ROS layer guards it with a shared mutex.
+class TerrainMap {
+ public:
+  explicit TerrainMap(const TerrainMapConfig& config);
+
+  /// Box of the map around `robot` [m]: x-y +- keep_half_size, z in robot.z + [band_min, band_max].
+  Box3 keepBox(const Eigen::Vector3f& robot) const;
+
+  /// Integrates one filtered cloud (map frame) seen from `sensor_origin`; then crops the map to the
+  /// box around `robot` if the robot moved crop_distance since the last crop or after crop_every
+  /// insertions. Points outside keepBox(robot) are ignored.
+  InsertStats insert(const Cloud& points, const Eigen::Vector3f& sensor_origin,
+                     const Eigen::Vector3f& robot);
+
+  /// Crops and prunes now (keeps keepBox(robot) in x-y). Returns nodes deleted.
+  std::size_t crop(const Eigen::Vector3f& robot);
+  /// Forgets everything.
+  void clear();
+
+  const BoundedOcTree& tree() const { return tree_; }
+  const ColumnIndex& columns() const { return columns_; }
+  const TerrainMapConfig& config() const { return config_; }
+  double resolution() const { return config_.resolution; }
+  /// Tree nodes + column index + carve buffers [bytes].
+  std::size_t memoryBytes() const;
+  std::size_t numInsertions() const { return insertions_; }
+
+  /// Key of a coordinate along one axis (OctoMap lattice: floor(c / res) + 32768).
+  std::uint16_t key(double c) const { return tree_.coordToKey(c); }
+  /// Centre of a key along one axis [m].
+  double keyToCoord(std::uint16_t k) const { return tree_.keyToCoord(k); }
+
+ private:
+  void insertOctomap(const Cloud& points, const Eigen::Vector3f& sensor_origin, const Box3& box,
+                     InsertStats& stats);
+  void insertClippedCarve(const Cloud& points, const Eigen::Vector3f& sensor_origin,
+                          const Box3& box, InsertStats& stats);
+
+  TerrainMapConfig config_;
+  BoundedOcTree tree_;
+  ColumnIndex columns_;
+  float hit_log_, miss_log_;
+  std::size_t insertions_ = 0;
+  std::size_t insertions_since_crop_ = 0;
+  Eigen::Vector3f last_crop_center_{0, 0, 0};
+  bool cropped_once_ = false;
+
+  // Reused carve buffers (kClippedCarve).
+  std::vector<std::uint32_t> stamp_;   ///< 2*gen = free this cloud, 2*gen+1 = hit this cloud
+  std::vector<std::uint32_t> slot_;    ///< index into hits_ for hit cells
+  struct Hit {
+    octomap::OcTreeKey key;
+    float z_sum;
+    std::uint32_t n;
+  };
+  std::vector<Hit> hits_;
+  std::vector<octomap::OcTreeKey> end_keys_;
+  std::uint32_t generation_ = 0;
+  octomap::Pointcloud scan_;  ///< reused for the OctoMap modes
+};
+
+}  // namespace hexapod_perception

@@ -1,0 +1,94 @@
+#include "hexapod_perception/cloud_filter.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include <pcl/common/transforms.h>
+#include <pcl/filters/crop_box.h>
+#include <pcl/filters/filter.h>
+#include <pcl/filters/passthrough.h>
+#include <pcl/filters/voxel_grid.h>
+
+namespace hexapod_perception {
+
+void CloudFilterConfig::validate() const {
+  detail::requireRange("cloud_filter.min_depth", min_depth, 0.0, 10.0);
+  detail::requireRangeOpenLow("cloud_filter.max_depth", max_depth, min_depth, 20.0);
+  if (voxel_size != 0.0) detail::requireRange("cloud_filter.voxel_size", voxel_size, 0.001, 0.5);
+}
+
+void unpackXYZ(const std::uint8_t* data, std::size_t num_points, std::size_t point_step,
+               std::size_t x_offset, std::size_t y_offset, std::size_t z_offset, Cloud& out) {
+  out.resize(num_points);
+  out.width = static_cast<std::uint32_t>(num_points);
+  out.height = 1;
+  out.is_dense = false;
+  for (std::size_t i = 0; i < num_points; ++i) {
+    const std::uint8_t* p = data + i * point_step;
+    pcl::PointXYZ& q = out[i];
+    std::memcpy(&q.x, p + x_offset, sizeof(float));
+    std::memcpy(&q.y, p + y_offset, sizeof(float));
+    std::memcpy(&q.z, p + z_offset, sizeof(float));
+  }
+}
+
+CloudFilter::CloudFilter(const CloudFilterConfig& config)
+    : config_(config),
+      finite_(new Cloud),
+      ranged_(new Cloud),
+      transformed_(new Cloud),
+      cropped_(new Cloud) {
+  config_.validate();
+}
+
+FilterCounts CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& map_T_sensor,
+                                const Box3& region, Cloud& out) {
+  FilterCounts counts;
+  counts.input = in.size();
+  out.clear();
+  if (in.empty()) return counts;
+
+  // NaN removal (depth cameras mark invalid pixels with NaN).
+  std::vector<int> kept;
+  pcl::removeNaNFromPointCloud(in, *finite_, kept);
+  counts.finite = finite_->size();
+  if (finite_->empty()) return counts;
+
+  // Depth limits along the optical axis; PassThrough also drops any remaining non-finite z.
+  pcl::PassThrough<pcl::PointXYZ> pass;
+  pass.setInputCloud(finite_);
+  pass.setFilterFieldName("z");
+  pass.setFilterLimits(static_cast<float>(config_.min_depth), static_cast<float>(config_.max_depth));
+  pass.filter(*ranged_);
+  counts.in_range = ranged_->size();
+  if (ranged_->empty()) return counts;
+
+  pcl::transformPointCloud(*ranged_, *transformed_, map_T_sensor.matrix());
+
+  // Map region (x, y around the robot) and height band (z).
+  pcl::CropBox<pcl::PointXYZ> crop;
+  crop.setInputCloud(transformed_);
+  crop.setMin(Eigen::Vector4f(region.min.x(), region.min.y(), region.min.z(), 1.f));
+  crop.setMax(Eigen::Vector4f(region.max.x(), region.max.y(), region.max.z(), 1.f));
+  crop.filter(*cropped_);
+  counts.in_region = cropped_->size();
+  if (cropped_->empty()) return counts;
+
+  if (config_.voxel_size > 0.0) {
+    // One centroid per voxel of the map grid: VoxelGrid indexes floor(p / leaf) in absolute map
+    // coordinates, the same lattice as the OctoMap keys when leaf == map resolution.
+    pcl::VoxelGrid<pcl::PointXYZ> voxel;
+    const float leaf = static_cast<float>(config_.voxel_size);
+    voxel.setInputCloud(cropped_);
+    voxel.setLeafSize(leaf, leaf, leaf);
+    voxel.filter(out);
+  } else {
+    out = *cropped_;
+  }
+  counts.output = out.size();
+  return counts;
+}
+
+}  // namespace hexapod_perception

@@ -1,0 +1,536 @@
+#include "hexapod_perception/terrain_map.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace hexapod_perception {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// Legal access to OcTreeDataNode::children (protected, friend of OcTreeBaseImpl only): a pointer
+/// to a base member formed through a derived class has the base's member-pointer type.
+struct ChildrenAccess : octomap::OcTreeNode {
+  static constexpr octomap::AbstractOcTreeNode** octomap::OcTreeDataNode<float>::*kChildren =
+      &ChildrenAccess::children;
+};
+
+std::size_t countNodes(const BoundedOcTree& tree, const octomap::OcTreeNode* node) {
+  std::size_t n = 1;
+  if (!tree.nodeHasChildren(node)) return n;
+  for (unsigned i = 0; i < 8; ++i)
+    if (tree.nodeChildExists(node, i)) n += countNodes(tree, tree.getNodeChild(node, i));
+  return n;
+}
+}  // namespace
+
+InsertMode insertModeFromString(const std::string& name) {
+  if (name == "full_rays") return InsertMode::kFullRays;
+  if (name == "discretized") return InsertMode::kDiscretized;
+  if (name == "clipped_carve") return InsertMode::kClippedCarve;
+  throw ConfigError("terrain_map.insert_mode", name, "one of full_rays, discretized, clipped_carve");
+}
+
+std::string toString(InsertMode mode) {
+  switch (mode) {
+    case InsertMode::kFullRays: return "full_rays";
+    case InsertMode::kDiscretized: return "discretized";
+    case InsertMode::kClippedCarve: return "clipped_carve";
+  }
+  return "?";
+}
+
+void TerrainMapConfig::validate() const {
+  detail::requireRange("terrain_map.resolution", resolution, 0.005, 0.5);
+  detail::requireRange("terrain_map.prob_hit", prob_hit, 0.501, 0.999);
+  detail::requireRange("terrain_map.prob_miss", prob_miss, 0.001, 0.499);
+  detail::requireRange("terrain_map.clamp_min", clamp_min, 0.001, 0.499);
+  detail::requireRange("terrain_map.clamp_max", clamp_max, 0.501, 0.999);
+  detail::requireRange("terrain_map.occupancy_threshold", occupancy_threshold, clamp_min, clamp_max);
+  detail::requireRange("terrain_map.merge_stop_voxels", merge_stop_voxels, 0, 1000);
+  detail::requireRange("terrain_map.max_range", max_range, 0.1, 50.0);
+  detail::requireRange("terrain_map.keep_half_size", keep_half_size, 0.5, 20.0);
+  detail::requireRange("terrain_map.band_min", band_min, -5.0, 0.0);
+  detail::requireRangeOpenLow("terrain_map.band_max", band_max, band_min, 5.0);
+  detail::requireRange("terrain_map.crop_distance", crop_distance, 0.01, keep_half_size);
+  detail::requireRange("terrain_map.crop_every", crop_every, 1, 100000);
+  detail::requireRange("terrain_map.height_gain", height_gain, 0.01, 1.0);
+  const double cells = std::pow(2.0 * keep_half_size / resolution, 2) * (band_max - band_min) / resolution;
+  if (cells > 64e6)
+    throw ConfigError("terrain_map.keep_half_size", detail::toString(keep_half_size),
+                      "small enough that the kept box holds <= 64e6 voxels at this resolution and band");
+}
+
+// ------------------------------------------------------------------------------------------------
+// ColumnIndex
+
+void ColumnIndex::upsert(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z, float gain) {
+  auto& col = columns_[columnKey(kx, ky)];
+  for (auto& c : col)
+    if (c.kz == kz) {
+      c.z += gain * (z - c.z);
+      return;
+    }
+  col.push_back({kz, z});
+}
+
+void ColumnIndex::insertIfAbsent(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z) {
+  auto& col = columns_[columnKey(kx, ky)];
+  for (const auto& c : col)
+    if (c.kz == kz) return;
+  col.push_back({kz, z});
+}
+
+void ColumnIndex::remove(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz) {
+  auto it = columns_.find(columnKey(kx, ky));
+  if (it == columns_.end()) return;
+  auto& col = it->second;
+  for (std::size_t i = 0; i < col.size(); ++i)
+    if (col[i].kz == kz) {
+      col[i] = col.back();
+      col.pop_back();
+      break;
+    }
+  if (col.empty()) columns_.erase(it);
+}
+
+const std::vector<ColumnCell>* ColumnIndex::column(std::uint16_t kx, std::uint16_t ky) const {
+  auto it = columns_.find(columnKey(kx, ky));
+  return it == columns_.end() ? nullptr : &it->second;
+}
+
+void ColumnIndex::cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min,
+                         std::uint16_t ky_max) {
+  for (auto it = columns_.begin(); it != columns_.end();) {
+    const std::uint16_t kx = static_cast<std::uint16_t>(it->first >> 16);
+    const std::uint16_t ky = static_cast<std::uint16_t>(it->first & 0xffff);
+    if (kx < kx_min || kx > kx_max || ky < ky_min || ky > ky_max)
+      it = columns_.erase(it);
+    else
+      ++it;
+  }
+}
+
+std::size_t ColumnIndex::numCells() const {
+  std::size_t n = 0;
+  for (const auto& kv : columns_) n += kv.second.size();
+  return n;
+}
+
+std::size_t ColumnIndex::memoryBytes() const {
+  // Hash node (key, vector header, next pointer, cached hash) + bucket pointer + cells.
+  std::size_t bytes = columns_.bucket_count() * sizeof(void*);
+  for (const auto& kv : columns_)
+    bytes += sizeof(kv) + 2 * sizeof(void*) + kv.second.capacity() * sizeof(ColumnCell);
+  return bytes;
+}
+
+// ------------------------------------------------------------------------------------------------
+// BoundedOcTree
+
+void BoundedOcTree::updateCached(const octomap::OcTreeKey& key, float delta, PathCache& cache,
+                                 bool& was_occupied, bool& is_occupied) {
+  bool root_fresh = false;
+  if (root == nullptr) {
+    root = new octomap::OcTreeNode();
+    ++tree_size;
+    size_changed = true;
+    root_fresh = true;
+    cache.valid = false;
+  }
+  unsigned start = 0;
+  if (cache.valid) {
+    const unsigned diff = static_cast<unsigned>((key.k[0] ^ cache.key.k[0]) |
+                                                (key.k[1] ^ cache.key.k[1]) |
+                                                (key.k[2] ^ cache.key.k[2]));
+    if (diff == 0) {
+      start = cache.depth;
+    } else {
+      const unsigned highest = 31u - static_cast<unsigned>(__builtin_clz(diff));  // 0..15
+      start = std::min(15u - highest, cache.depth);
+    }
+  }
+  cache.nodes[0] = root;
+  bool just_created = root_fresh;  // nodes[d] was created by this call (a new node has no children)
+  for (unsigned d = start; d < 16; ++d) {
+    octomap::OcTreeNode* node = cache.nodes[d];
+    const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(15 - d));
+    bool created = false;
+    if (!nodeChildExists(node, pos)) {
+      if (!nodeHasChildren(node) && !just_created) {
+        // Pruned leaf standing for 8^(16-d) equal voxels: nothing to do if already clamped in the
+        // update's direction, otherwise split it.
+        const float l = node->getLogOdds();
+        if ((delta <= 0.f && l <= clamping_thres_min) || (delta >= 0.f && l >= clamping_thres_max)) {
+          was_occupied = is_occupied = l >= occ_prob_thres_log;
+          cache.key = key;
+          cache.depth = d;
+          cache.valid = true;
+          return;
+        }
+        expandNode(node);
+      } else {
+        createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    just_created = created;
+    cache.nodes[d + 1] = getNodeChild(node, pos);
+  }
+  const bool leaf_created = just_created;
+  cache.key = key;
+  cache.depth = 16;
+  cache.valid = true;
+  octomap::OcTreeNode* leaf = cache.nodes[16];
+  const float l = leaf->getLogOdds();
+  was_occupied = !leaf_created && l >= occ_prob_thres_log;
+  if (leaf_created || !((delta <= 0.f && l <= clamping_thres_min) ||
+                        (delta >= 0.f && l >= clamping_thres_max)))
+    updateNodeLogOdds(leaf, delta);
+  is_occupied = leaf->getLogOdds() >= occ_prob_thres_log;
+}
+
+std::size_t BoundedOcTree::cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min,
+                                  std::uint16_t ky_max) {
+  if (root == nullptr) return 0;
+  if (!nodeHasChildren(root)) {
+    // Empty or fully pruned: the root covers the whole key space, which always straddles the box.
+    return 0;
+  }
+  const std::size_t deleted = cropRecurs(root, 0, 0, 0, kx_min, kx_max, ky_min, ky_max);
+  if (!nodeHasChildren(root)) clear();
+  return deleted;
+}
+
+std::size_t BoundedOcTree::cropRecurs(octomap::OcTreeNode* node, unsigned depth, std::uint16_t x0,
+                                      std::uint16_t y0, std::uint16_t kx_min, std::uint16_t kx_max,
+                                      std::uint16_t ky_min, std::uint16_t ky_max) {
+  std::size_t deleted = 0;
+  const unsigned half = 1u << (15 - depth);  // child edge in keys
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!nodeChildExists(node, i)) continue;
+    const unsigned cx0 = x0 + ((i & 1) ? half : 0), cy0 = y0 + ((i & 2) ? half : 0);
+    const unsigned cx1 = cx0 + half - 1, cy1 = cy0 + half - 1;
+    octomap::OcTreeNode* child = getNodeChild(node, i);
+    const bool outside = cx1 < kx_min || cx0 > kx_max || cy1 < ky_min || cy0 > ky_max;
+    const bool inside = cx0 >= kx_min && cx1 <= kx_max && cy0 >= ky_min && cy1 <= ky_max;
+    if (inside) continue;
+    bool remove = outside;
+    if (!outside && depth + 1 < 16 && nodeHasChildren(child)) {
+      deleted += cropRecurs(child, depth + 1, static_cast<std::uint16_t>(cx0),
+                            static_cast<std::uint16_t>(cy0), kx_min, kx_max, ky_min, ky_max);
+      remove = !nodeHasChildren(child);  // all its children went: do not leave a fake pruned leaf
+    } else if (!outside && depth + 1 < 16) {
+      // A pruned leaf straddling the border: expand it so the part outside can go.
+      expandNode(child);
+      deleted += cropRecurs(child, depth + 1, static_cast<std::uint16_t>(cx0),
+                            static_cast<std::uint16_t>(cy0), kx_min, kx_max, ky_min, ky_max);
+      remove = !nodeHasChildren(child);
+    }
+    if (remove) {
+      const std::size_t n = countNodes(*this, child);
+      deleteNodeRecurs(child);
+      (node->*ChildrenAccess::kChildren)[i] = nullptr;
+      tree_size -= n;
+      deleted += n;
+      size_changed = true;
+    }
+  }
+  return deleted;
+}
+
+// ------------------------------------------------------------------------------------------------
+// TerrainMap
+
+TerrainMap::TerrainMap(const TerrainMapConfig& config) : config_(config), tree_(config.resolution) {
+  config_.validate();
+  tree_.setProbHit(config_.prob_hit);
+  tree_.setProbMiss(config_.prob_miss);
+  tree_.setClampingThresMin(config_.clamp_min);
+  tree_.setClampingThresMax(config_.clamp_max);
+  tree_.setOccupancyThres(config_.occupancy_threshold);
+  hit_log_ = static_cast<float>(octomap::logodds(config_.prob_hit));
+  miss_log_ = static_cast<float>(octomap::logodds(config_.prob_miss));
+  if (config_.mode != InsertMode::kClippedCarve) tree_.enableChangeDetection(true);
+}
+
+Box3 TerrainMap::keepBox(const Eigen::Vector3f& robot) const {
+  const float h = static_cast<float>(config_.keep_half_size);
+  Box3 b;
+  b.min = Eigen::Vector3f(robot.x() - h, robot.y() - h, robot.z() + static_cast<float>(config_.band_min));
+  b.max = Eigen::Vector3f(robot.x() + h, robot.y() + h, robot.z() + static_cast<float>(config_.band_max));
+  return b;
+}
+
+InsertStats TerrainMap::insert(const Cloud& points, const Eigen::Vector3f& sensor_origin,
+                               const Eigen::Vector3f& robot) {
+  InsertStats stats;
+  stats.points = points.size();
+  const Box3 box = keepBox(robot);
+  const auto t0 = Clock::now();
+  if (!points.empty()) {
+    if (config_.mode == InsertMode::kClippedCarve)
+      insertClippedCarve(points, sensor_origin, box, stats);
+    else
+      insertOctomap(points, sensor_origin, box, stats);
+  }
+  stats.insert_ms = msSince(t0);
+  ++insertions_;
+  ++insertions_since_crop_;
+  if (!cropped_once_ || (robot - last_crop_center_).head<2>().norm() >= config_.crop_distance ||
+      insertions_since_crop_ >= static_cast<std::size_t>(config_.crop_every)) {
+    const auto t1 = Clock::now();
+    crop(robot);
+    stats.cropped = true;
+    stats.crop_ms = msSince(t1);
+  }
+  return stats;
+}
+
+std::size_t TerrainMap::crop(const Eigen::Vector3f& robot) {
+  const Box3 box = keepBox(robot);
+  const std::uint16_t kx0 = key(box.min.x()), kx1 = key(box.max.x());
+  const std::uint16_t ky0 = key(box.min.y()), ky1 = key(box.max.y());
+  const std::size_t deleted = tree_.cropXY(kx0, kx1, ky0, ky1);
+  columns_.cropXY(kx0, kx1, ky0, ky1);
+  tree_.prune();
+  last_crop_center_ = robot;
+  cropped_once_ = true;
+  insertions_since_crop_ = 0;
+  return deleted;
+}
+
+void TerrainMap::clear() {
+  tree_.clear();
+  columns_.clear();
+  cropped_once_ = false;
+  insertions_since_crop_ = 0;
+}
+
+std::size_t TerrainMap::memoryBytes() const {
+  return tree_.memoryUsage() + columns_.memoryBytes() +
+         (stamp_.capacity() + slot_.capacity()) * sizeof(std::uint32_t) +
+         hits_.capacity() * sizeof(Hit) + end_keys_.capacity() * sizeof(octomap::OcTreeKey);
+}
+
+void TerrainMap::insertOctomap(const Cloud& points, const Eigen::Vector3f& sensor_origin,
+                               const Box3& box, InsertStats& stats) {
+  scan_.clear();
+  scan_.reserve(points.size());
+  for (const auto& p : points)
+    if (box.contains(p.getVector3fMap())) scan_.push_back(p.x, p.y, p.z);
+  const octomap::point3d origin(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
+  tree_.resetChangeDetection();
+  if (config_.carve_free_space) {
+    tree_.insertPointCloud(scan_, origin, config_.max_range, /*lazy_eval=*/false,
+                           /*discretize=*/config_.mode == InsertMode::kDiscretized);
+  } else {
+    for (const auto& p : scan_) tree_.updateNode(p, true);
+  }
+  // Mirror the occupancy transitions into the column index.
+  for (auto it = tree_.changedKeysBegin(); it != tree_.changedKeysEnd(); ++it) {
+    const octomap::OcTreeKey& k = it->first;
+    const octomap::OcTreeNode* n = tree_.search(k);
+    if (n != nullptr && tree_.isNodeOccupied(n))
+      columns_.insertIfAbsent(k[0], k[1], k[2], static_cast<float>(tree_.keyToCoord(k[2])));
+    else
+      columns_.remove(k[0], k[1], k[2]);
+    ++stats.free_voxels;
+  }
+  const float gain = static_cast<float>(config_.height_gain);
+  for (const auto& p : scan_) {
+    const octomap::OcTreeKey k = tree_.coordToKey(p);
+    const octomap::OcTreeNode* n = tree_.search(k);
+    if (n != nullptr && tree_.isNodeOccupied(n)) columns_.upsert(k[0], k[1], k[2], p.z(), gain);
+  }
+  stats.occupied_voxels = scan_.size();
+}
+
+void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& sensor_origin,
+                                    const Box3& box, InsertStats& stats) {
+  const double res = config_.resolution;
+  const double inv_res = 1.0 / res;
+  // 1. End points inside the kept box -> keys; the key box of this cloud's rays.
+  end_keys_.clear();
+  hits_.clear();
+  std::uint16_t lo[3] = {0xffff, 0xffff, 0xffff}, hi[3] = {0, 0, 0};
+  auto grow = [&](const octomap::OcTreeKey& k) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], k[a]);
+      hi[a] = std::max(hi[a], k[a]);
+    }
+  };
+  for (const auto& p : points) {
+    if (!box.contains(p.getVector3fMap())) continue;
+    end_keys_.push_back(tree_.coordToKey(p.x, p.y, p.z));
+    grow(end_keys_.back());
+  }
+  if (end_keys_.empty()) return;
+
+  // Ray start: the sensor, or where the ray enters the kept box (Liang-Barsky clip).
+  const Eigen::Vector3d o = sensor_origin.cast<double>();
+  const Eigen::Vector3d bmin = box.min.cast<double>(), bmax = box.max.cast<double>();
+  auto clippedStart = [&](const Eigen::Vector3d& e, Eigen::Vector3d& s) -> bool {
+    double t0 = 0.0, t1 = 1.0;
+    const Eigen::Vector3d d = e - o;
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(d[a]) < 1e-12) {
+        if (o[a] < bmin[a] || o[a] > bmax[a]) return false;
+        continue;
+      }
+      double ta = (bmin[a] - o[a]) / d[a], tb = (bmax[a] - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (t0 > t1) return false;
+    s = o + std::min(t0 + 1e-9, 1.0) * d;
+    return true;
+  };
+  if (config_.carve_free_space) {
+    Eigen::Vector3d s;
+    for (const auto& p : points) {
+      if (!box.contains(p.getVector3fMap())) continue;
+      if (clippedStart(p.getVector3fMap().cast<double>(), s)) {
+        // Clamp into the box so the start key stays inside the carve grid's bounds.
+        s = s.cwiseMax(bmin).cwiseMin(bmax - Eigen::Vector3d::Constant(1e-6));
+        grow(tree_.coordToKey(s.x(), s.y(), s.z()));
+      }
+    }
+  }
+  const std::size_t nx = hi[0] - lo[0] + 1u, ny = hi[1] - lo[1] + 1u, nz = hi[2] - lo[2] + 1u;
+  const std::size_t cells = nx * ny * nz;
+  if (stamp_.size() < cells) {
+    stamp_.resize(cells, 0u);
+    slot_.resize(cells, 0u);
+  }
+  if (generation_ >= 0x7ffffffeu) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    generation_ = 0;
+  }
+  ++generation_;
+  const std::uint32_t kFree = 2u * generation_, kHit = 2u * generation_ + 1u;
+  auto index = [&](unsigned x, unsigned y, unsigned z) { return (x * ny + y) * nz + z; };
+
+  // 2. Hits: one per distinct voxel, with the mean height of its points.
+  {
+    std::size_t i = 0;
+    for (const auto& p : points) {
+      if (!box.contains(p.getVector3fMap())) continue;
+      const octomap::OcTreeKey& k = end_keys_[i++];
+      const std::size_t idx = index(k[0] - lo[0], k[1] - lo[1], k[2] - lo[2]);
+      if (stamp_[idx] == kHit) {
+        Hit& h = hits_[slot_[idx]];
+        h.z_sum += p.z;
+        ++h.n;
+      } else {
+        stamp_[idx] = kHit;
+        slot_[idx] = static_cast<std::uint32_t>(hits_.size());
+        hits_.push_back({k, p.z, 1u});
+      }
+    }
+  }
+  stats.occupied_voxels = hits_.size();
+
+  // 3. Free space: walk each ray from its end voxel back to its (clipped) start with a 3-D DDA in
+  //    voxel units, stamping cells; stop early where it has merged with rays already walked.
+  std::size_t steps = 0, free_cells = 0;
+  if (config_.carve_free_space) {
+    const int merge_stop = config_.merge_stop_voxels;
+    Eigen::Vector3d s;
+    std::size_t i = 0;
+    for (const auto& p : points) {
+      if (!box.contains(p.getVector3fMap())) continue;
+      const octomap::OcTreeKey& ek = end_keys_[i++];
+      const Eigen::Vector3d e = p.getVector3fMap().cast<double>();
+      if (!clippedStart(e, s)) continue;
+      s = s.cwiseMax(bmin).cwiseMin(bmax - Eigen::Vector3d::Constant(1e-6));
+      if ((e - o).norm() > config_.max_range) continue;
+      // Continuous voxel coordinates relative to the grid's lower corner: key - 32768 = floor(c/res).
+      const Eigen::Vector3d base(static_cast<double>(lo[0]) - 32768.0, static_cast<double>(lo[1]) - 32768.0,
+                                 static_cast<double>(lo[2]) - 32768.0);
+      const Eigen::Vector3d ue = e * inv_res - base, us = s * inv_res - base;
+      const Eigen::Vector3d d = us - ue;
+      int cell[3] = {ek[0] - lo[0], ek[1] - lo[1], ek[2] - lo[2]};
+      const octomap::OcTreeKey sk = tree_.coordToKey(s.x(), s.y(), s.z());
+      const int target[3] = {sk[0] - lo[0], sk[1] - lo[1], sk[2] - lo[2]};
+      int step[3];
+      double t_max[3], t_delta[3];
+      for (int a = 0; a < 3; ++a) {
+        if (d[a] > 0) {
+          step[a] = 1;
+          t_max[a] = (cell[a] + 1 - ue[a]) / d[a];
+          t_delta[a] = 1.0 / d[a];
+        } else if (d[a] < 0) {
+          step[a] = -1;
+          t_max[a] = (cell[a] - ue[a]) / d[a];
+          t_delta[a] = -1.0 / d[a];
+        } else {
+          step[a] = 0;
+          t_max[a] = std::numeric_limits<double>::infinity();
+          t_delta[a] = std::numeric_limits<double>::infinity();
+        }
+      }
+      const int max_steps = std::abs(target[0] - cell[0]) + std::abs(target[1] - cell[1]) +
+                            std::abs(target[2] - cell[2]);
+      int merged = 0;
+      for (int n = 0; n < max_steps; ++n) {
+        const int a = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+        if (t_max[a] > 1.0) break;
+        cell[a] += step[a];
+        t_max[a] += t_delta[a];
+        if (cell[a] < 0 || cell[a] >= static_cast<int>(a == 0 ? nx : a == 1 ? ny : nz)) break;
+        ++steps;
+        std::uint32_t& st = stamp_[index(cell[0], cell[1], cell[2])];
+        if (st == kFree || st == kHit) {
+          if (merge_stop > 0 && ++merged >= merge_stop) break;
+        } else {
+          st = kFree;
+          merged = 0;
+          ++free_cells;
+        }
+      }
+    }
+  }
+  stats.ray_steps = steps;
+  stats.free_voxels = free_cells;
+
+  // 4. Write into the tree in x-y-z order through the cached path; mirror occupancy transitions.
+  const float gain = static_cast<float>(config_.height_gain);
+  BoundedOcTree::PathCache cache;
+  bool was = false, is = false;
+  std::size_t remaining = free_cells + hits_.size();
+  for (unsigned x = 0; x < nx && remaining > 0; ++x)
+    for (unsigned y = 0; y < ny && remaining > 0; ++y) {
+      const std::size_t row = index(x, y, 0);
+      for (unsigned z = 0; z < nz; ++z) {
+        const std::uint32_t st = stamp_[row + z];
+        if (st != kFree && st != kHit) continue;
+        --remaining;
+        const octomap::OcTreeKey k(static_cast<std::uint16_t>(lo[0] + x),
+                                   static_cast<std::uint16_t>(lo[1] + y),
+                                   static_cast<std::uint16_t>(lo[2] + z));
+        if (st == kFree) {
+          tree_.updateCached(k, miss_log_, cache, was, is);
+          if (was && !is) columns_.remove(k[0], k[1], k[2]);
+        } else {
+          tree_.updateCached(k, hit_log_, cache, was, is);
+          if (is) {
+            const Hit& h = hits_[slot_[row + z]];
+            const float zm = h.z_sum / static_cast<float>(h.n);
+            if (was)
+              columns_.upsert(k[0], k[1], k[2], zm, gain);
+            else
+              columns_.upsert(k[0], k[1], k[2], zm, 1.f);  // newly occupied: start from this cloud
+          }
+        }
+      }
+    }
+}
+
+}  // namespace hexapod_perception

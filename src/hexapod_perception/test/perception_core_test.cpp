@@ -1,0 +1,396 @@
+/// Core tests against ray-cast ground truth (test/support/synthetic_depth_camera.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <iostream>
+#include <random>
+
+#include "hexapod_perception/cloud_fusion.h"
+#include "hexapod_perception/elevation_grid.h"
+#include "support/synthetic_depth_camera.h"
+
+using namespace hexapod_perception;
+using hexapod_perception::test::Box;
+using hexapod_perception::test::CameraModel;
+using hexapod_perception::test::Scene;
+
+namespace {
+
+struct Rig {
+  TerrainMapConfig map_config;
+  CloudFilterConfig filter_config;
+  ElevationGridConfig grid_config;
+  EdgeDetectorConfig edge_config;
+  CameraModel cam;
+};
+
+/// Renders the scene from the robot's head camera at `base` and fuses it `n` times.
+void observe(const Scene& scene, const Rig& rig, const Eigen::Vector3d& base, double yaw, int n,
+             TerrainMap& map, CloudFusion& fusion, std::mt19937* rng = nullptr) {
+  const Eigen::Isometry3d cam = test::robotCameraPose(base, yaw);
+  for (int k = 0; k < n; ++k) {
+    const Cloud c = test::render(scene, rig.cam, cam, rng);
+    fusion.process(c, cam.cast<float>(), base.cast<float>(), map);
+  }
+}
+
+ElevationGrid grid(const TerrainMap& map, const Rig& rig, const Eigen::Vector3d& base, double yaw) {
+  ElevationGrid g;
+  buildElevationGrid(map, rig.grid_config, rig.edge_config, base, yaw, g);
+  return g;
+}
+
+/// Distance [m] from (x, y) to the boundary of the box's x-y rectangle.
+double distanceToBorder(const Box& b, double x, double y) {
+  // Chebyshev distance (a diagonal neighbour of a corner cell is "1 cell" away).
+  const bool inside = x >= b.min.x() && x <= b.max.x() && y >= b.min.y() && y <= b.max.y();
+  if (inside)
+    return std::min({x - b.min.x(), b.max.x() - x, y - b.min.y(), b.max.y() - y});
+  const double dx = std::max({b.min.x() - x, 0.0, x - b.max.x()});
+  const double dy = std::max({b.min.y() - y, 0.0, y - b.max.y()});
+  return std::max(dx, dy);
+}
+
+const Eigen::Vector3d kBase(0.0, 0.0, 0.25);
+
+}  // namespace
+
+class FlatFloor : public ::testing::TestWithParam<std::tuple<std::string, double>> {};
+
+TEST_P(FlatFloor, GivesFlatGridWithoutEdges) {
+  Rig rig;
+  rig.map_config.mode = insertModeFromString(std::get<0>(GetParam()));
+  Scene scene;
+  scene.ground_z = std::get<1>(GetParam());
+  const Eigen::Vector3d base(kBase.x(), kBase.y(), scene.ground_z + 0.25);
+  TerrainMap map(rig.map_config);
+  CloudFusion fusion(rig.filter_config);
+  observe(scene, rig, base, 0.0, 5, map, fusion);
+  const ElevationGrid g = grid(map, rig, base, 0.0);
+  ASSERT_EQ(g.rows, 100);
+  ASSERT_EQ(g.cols, 50);
+  // The camera's footprint inside the window (0.07..0.9 m ahead of the camera) must be known.
+  EXPECT_GT(g.numKnown(), 1000u);
+  std::size_t edges_known = 0;
+  for (int i = 0; i < g.rows; ++i)
+    for (int j = 0; j < g.cols; ++j) {
+      const float h = g.at(g.elevation, i, j);
+      if (std::isfinite(h)) {
+        EXPECT_NEAR(h, scene.ground_z, 0.002) << "cell " << i << "," << j;
+      }
+      const float e = g.at(g.edge, i, j);
+      if (std::isfinite(e)) {
+        ++edges_known;
+        EXPECT_LE(e, 0.004) << "spurious edge at " << i << "," << j;
+      }
+    }
+  EXPECT_GT(edges_known, 500u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, FlatFloor,
+                         ::testing::Combine(::testing::Values("clipped_carve", "discretized"),
+                                            ::testing::Values(0.0, 0.013, -0.031)));
+
+class BoxScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
+  Rig rig;
+  rig.map_config.mode = insertModeFromString(GetParam());
+  Scene scene;
+  // Off-centre so that its -y side faces the camera: the floor beside the +y side and behind the
+  // box is in its shadow (unknown), the floor before the front and the -y side is seen.
+  const Box box{Eigen::Vector3d(0.511, 0.093, 0.0), Eigen::Vector3d(0.747, 0.357, 0.12)};
+  scene.boxes.push_back(box);
+  TerrainMap map(rig.map_config);
+  CloudFusion fusion(rig.filter_config);
+  observe(scene, rig, kBase, 0.0, 5, map, fusion);
+  const ElevationGrid g = grid(map, rig, kBase, 0.0);
+  const double res = g.resolution;
+  std::size_t inside = 0, inside_known = 0;
+  for (int i = 0; i < g.rows; ++i)
+    for (int j = 0; j < g.cols; ++j) {
+      const double x = g.origin_x + (i + 0.5) * res, y = g.origin_y + (j + 0.5) * res;
+      const double d = distanceToBorder(box, x, y);
+      const bool in_box = x > box.min.x() && x < box.max.x() && y > box.min.y() && y < box.max.y();
+      const float h = g.at(g.elevation, i, j);
+      if (in_box && d > res) {  // cells fully inside the top
+        ++inside;
+        if (std::isfinite(h)) {
+          ++inside_known;
+          EXPECT_NEAR(h, 0.12, 0.002) << "box top cell " << i << "," << j;
+        }
+      }
+      const float e = g.at(g.edge, i, j);
+      if (std::isfinite(e) && e > 0.06) {
+        // An edge cell must touch the border: its centre within 1.5 cells of the rectangle's edge.
+        EXPECT_LE(d, 1.5 * res) << "edge " << e << " at " << i << "," << j << " is " << d << " m from the border";
+      }
+    }
+  EXPECT_GT(inside, 80u);
+  EXPECT_GE(inside_known, inside * 9 / 10);
+  // Front border (x = min.x, facing the camera) and both sides: found along >= 90 % of their length,
+  // within +-1 cell.
+  auto edgeNear = [&](double x, double y) {
+    int ci, cj;
+    if (!g.cellOf(x, y, ci, cj)) return false;
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b) {
+        const int i = ci + a, j = cj + b;
+        if (i < 0 || j < 0 || i >= g.rows || j >= g.cols) continue;
+        const float e = g.at(g.edge, i, j);
+        if (std::isfinite(e) && e > 0.06) return true;
+      }
+    return false;
+  };
+  int front = 0, front_found = 0, side = 0, side_found = 0;
+  for (double y = box.min.y() + 0.03; y < box.max.y() - 0.03; y += res) {
+    ++front;
+    front_found += edgeNear(box.min.x(), y);
+  }
+  for (double x = box.min.x() + 0.03; x < box.max.x() - 0.03; x += res) {
+    ++side;
+    side_found += edgeNear(x, box.min.y());
+  }
+  EXPECT_GE(front_found, front * 9 / 10) << front_found << "/" << front;
+  EXPECT_GE(side_found, side * 9 / 10) << side_found << "/" << side;
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, BoxScene, ::testing::Values("clipped_carve", "discretized", "full_rays"));
+
+TEST(CloudFilter, NanAndOutOfRangePointsAreIgnored) {
+  Rig rig;
+  rig.filter_config.max_depth = 1.5;
+  Scene scene;
+  scene.boxes.push_back({Eigen::Vector3d(0.5, -0.1, 0.0), Eigen::Vector3d(0.7, 0.1, 0.12)});
+  const Eigen::Isometry3d cam = test::robotCameraPose(kBase, 0.0);
+  CameraModel model = rig.cam;
+  model.max_range = 1.5;  // the clean cloud has no returns beyond the filter's limit either
+  const Cloud clean = test::render(scene, model, cam);
+
+  Cloud dirty = clean;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Eigen::Isometry3d opt_T_world = cam.inverse();
+  auto addWorld = [&](const Eigen::Vector3d& w) {
+    const Eigen::Vector3d p = opt_T_world * w;
+    dirty.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  };
+  for (int k = 0; k < 500; ++k) {
+    dirty.push_back(pcl::PointXYZ(nan, nan, nan));
+    dirty.push_back(pcl::PointXYZ(0.1f, nan, 0.5f));
+    dirty.push_back(pcl::PointXYZ(0.f, 0.f, std::numeric_limits<float>::infinity()));
+    // Beyond max_depth (1.8 m along the optical axis), yet inside the kept box and height band
+    // (about 2.3 m ahead, 0.3 m below the floor).
+    dirty.push_back(pcl::PointXYZ(0.001f * (k % 100), -1.1f, 1.8f));
+    // Above and below the height band, inside the window.
+    addWorld(Eigen::Vector3d(0.3 + 0.001 * k, 0.0, 0.25 + 0.6));
+    addWorld(Eigen::Vector3d(0.3 + 0.001 * k, 0.1, 0.25 - 0.8));
+    // Closer than min_depth.
+    dirty.push_back(pcl::PointXYZ(0.f, 0.f, 0.05f));
+  }
+  dirty.width = static_cast<std::uint32_t>(dirty.size());
+  dirty.height = 1;
+
+  TerrainMap map_clean(rig.map_config), map_dirty(rig.map_config);
+  CloudFusion fa(rig.filter_config), fb(rig.filter_config);
+  for (int k = 0; k < 3; ++k) {
+    fa.process(clean, cam.cast<float>(), kBase.cast<float>(), map_clean);
+    const FusionStats s = fb.process(dirty, cam.cast<float>(), kBase.cast<float>(), map_dirty);
+    EXPECT_EQ(s.counts.input, clean.size() + 3500u);
+    EXPECT_LE(s.counts.finite, s.counts.input - 1500u);  // every NaN/inf point removed
+  }
+  EXPECT_EQ(map_clean.columns().numCells(), map_dirty.columns().numCells());
+  const ElevationGrid ga = grid(map_clean, rig, kBase, 0.0), gb = grid(map_dirty, rig, kBase, 0.0);
+  ASSERT_EQ(ga.elevation.size(), gb.elevation.size());
+  for (std::size_t k = 0; k < ga.elevation.size(); ++k) {
+    if (std::isnan(ga.elevation[k])) {
+      EXPECT_TRUE(std::isnan(gb.elevation[k])) << k;
+    } else {
+      EXPECT_FLOAT_EQ(ga.elevation[k], gb.elevation[k]) << k;
+    }
+  }
+  // A cloud of only NaN changes nothing.
+  Cloud all_nan;
+  for (int k = 0; k < 1000; ++k) all_nan.push_back(pcl::PointXYZ(nan, nan, nan));
+  const std::size_t before = map_dirty.tree().size();
+  const FusionStats s = fb.process(all_nan, cam.cast<float>(), kBase.cast<float>(), map_dirty);
+  EXPECT_EQ(s.counts.output, 0u);
+  EXPECT_EQ(map_dirty.tree().size(), before);
+  // And an empty cloud.
+  EXPECT_EQ(fb.process(Cloud(), cam.cast<float>(), kBase.cast<float>(), map_dirty).counts.output, 0u);
+}
+
+TEST(ElevationGrid, MovingWindowKeepsWorldCellsConsistent) {
+  Rig rig;
+  const Scene scene = test::stripsScene(0.45, 0.3);
+  TerrainMap map(rig.map_config);
+  CloudFusion fusion(rig.filter_config);
+  // Walk forward 0.5 m in 1 cm steps while observing: the map is spliced over the motion.
+  for (int k = 0; k <= 50; ++k) observe(scene, rig, kBase + Eigen::Vector3d(0.01 * k, 0.003 * k, 0), 0.0, 1, map, fusion);
+  const Eigen::Vector3d a(0.5, 0.15, 0.25), b(0.637, 0.071, 0.25);
+  const ElevationGrid ga = grid(map, rig, a, 0.0), gb = grid(map, rig, b, 0.1);
+  // Origins on the cell lattice.
+  for (double o : {ga.origin_x, ga.origin_y, gb.origin_x, gb.origin_y})
+    EXPECT_NEAR(o / ga.resolution, std::round(o / ga.resolution), 1e-9);
+  std::size_t common = 0, strip_cells = 0;
+  for (int i = 0; i < ga.rows; ++i)
+    for (int j = 0; j < ga.cols; ++j) {
+      const double x = ga.origin_x + (i + 0.5) * ga.resolution, y = ga.origin_y + (j + 0.5) * ga.resolution;
+      int bi, bj;
+      if (!gb.cellOf(x, y, bi, bj)) continue;
+      const float ha = ga.at(ga.elevation, i, j), hb = gb.at(gb.elevation, bi, bj);
+      ASSERT_EQ(std::isnan(ha), std::isnan(hb)) << x << "," << y;
+      if (std::isnan(ha)) continue;
+      ++common;
+      EXPECT_EQ(ha, hb);
+      // And the world cell holds the world's height (cells away from strip borders).
+      const double d = std::min(std::abs(std::fmod(x - 0.45, 0.5)), std::abs(std::fmod(x - 0.65, 0.5)));
+      if (d > 0.03) {
+        EXPECT_NEAR(ha, scene.heightAt(x, y), 0.003) << x << "," << y;
+        strip_cells += scene.heightAt(x, y) > 0.1;
+      }
+    }
+  EXPECT_GT(common, 1500u);
+  EXPECT_GT(strip_cells, 200u);
+}
+
+TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
+  for (const char* mode : {"clipped_carve", "discretized"}) {
+    Rig rig;
+    rig.map_config.mode = insertModeFromString(mode);
+    Scene with_box;
+    const Box box{Eigen::Vector3d(0.45, -0.1, 0.0), Eigen::Vector3d(0.65, 0.1, 0.12)};
+    with_box.boxes.push_back(box);
+    TerrainMap map(rig.map_config);
+    CloudFusion fusion(rig.filter_config);
+    observe(with_box, rig, kBase, 0.0, 5, map, fusion);
+    int i, j;
+    ElevationGrid g = grid(map, rig, kBase, 0.0);
+    ASSERT_TRUE(g.cellOf(0.55, 0.0, i, j));
+    ASSERT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
+    observe(Scene(), rig, kBase, 0.0, 30, map, fusion);  // box gone
+    g = grid(map, rig, kBase, 0.0);
+    EXPECT_NEAR(g.at(g.elevation, i, j), 0.0, 0.002) << mode;
+    // With carving off, the stale top stays: the clearing above is the carving's doing.
+    rig.map_config.carve_free_space = false;
+    TerrainMap raw(rig.map_config);
+    observe(with_box, rig, kBase, 0.0, 5, raw, fusion);
+    observe(Scene(), rig, kBase, 0.0, 30, raw, fusion);
+    g = grid(raw, rig, kBase, 0.0);
+    EXPECT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
+  }
+}
+
+TEST(TerrainMap, MergeStopCarvesNearlyAllOfTheFullTraversal) {
+  Rig rig;
+  const Scene scene = test::stripsScene();
+  const Eigen::Isometry3d cam = test::robotCameraPose(kBase, 0.0);
+  const Cloud c = test::render(scene, rig.cam, cam);
+  TerrainMap full(rig.map_config);
+  CloudFusion fa(rig.filter_config);
+  const FusionStats a = fa.process(c, cam.cast<float>(), kBase.cast<float>(), full);
+  double last_cover = 0.0;
+  for (int stop : {2, 4, 8, 16, 32}) {
+    rig.map_config.merge_stop_voxels = stop;
+    TerrainMap merged(rig.map_config);
+    CloudFusion fb(rig.filter_config);
+    const FusionStats b = fb.process(c, cam.cast<float>(), kBase.cast<float>(), merged);
+    const double cover = static_cast<double>(b.insert.free_voxels) / static_cast<double>(a.insert.free_voxels);
+    const double work = static_cast<double>(b.insert.ray_steps) / static_cast<double>(a.insert.ray_steps);
+    std::cout << "merge_stop " << stop << ": carved " << 100 * cover << " % of the full traversal's voxels with "
+              << 100 * work << " % of its steps\n";
+    EXPECT_EQ(a.insert.occupied_voxels, b.insert.occupied_voxels);
+    EXPECT_LE(b.insert.ray_steps, a.insert.ray_steps);
+    EXPECT_LE(b.insert.free_voxels, a.insert.free_voxels);
+    EXPECT_GE(cover, last_cover - 1e-9);  // more patience never carves less
+    last_cover = cover;
+  }
+  EXPECT_GE(last_cover, 0.97);
+}
+
+TEST(TerrainMap, MemoryStaysBoundedOverALongWalk) {
+  Rig rig;
+  rig.cam.width = 48;
+  rig.cam.height = 36;
+  rig.map_config.keep_half_size = 1.0;
+  const Scene scene = test::stripsScene(0.5, 0.4, 200.0);
+  TerrainMap map(rig.map_config);
+  CloudFusion fusion(rig.filter_config);
+  std::size_t mem_early = 0, mem_max_late = 0, nodes_max_late = 0;
+  const double half = rig.map_config.keep_half_size + rig.map_config.crop_distance;
+  for (int k = 0; k < 10000; ++k) {
+    // A 100 m zig-zag walk: 1 cm per cloud along x, +-1 m sideways.
+    const double s = 0.01 * k;
+    const Eigen::Vector3d base(s, std::sin(0.1 * s), 0.25);
+    const double yaw = std::atan(0.1 * std::cos(0.1 * s));
+    observe(scene, rig, base, yaw, 1, map, fusion);
+    if (k >= 500 && k < 1000) mem_early = std::max(mem_early, map.memoryBytes());
+    if (k >= 1000) {
+      mem_max_late = std::max(mem_max_late, map.memoryBytes());
+      nodes_max_late = std::max(nodes_max_late, map.tree().size());
+    }
+    if (k % 1000 == 999) {
+      // Everything the map holds lies within the kept box plus one crop hysteresis.
+      double x0, y0, z0, x1, y1, z1;
+      const_cast<BoundedOcTree&>(map.tree()).getMetricMin(x0, y0, z0);
+      const_cast<BoundedOcTree&>(map.tree()).getMetricMax(x1, y1, z1);
+      EXPECT_GE(x0, base.x() - half - 0.1) << k;
+      EXPECT_LE(x1, base.x() + half + 0.1) << k;
+      EXPECT_GE(y0, base.y() - half - 0.1) << k;
+      EXPECT_LE(y1, base.y() + half + 0.1) << k;
+    }
+  }
+  EXPECT_GT(mem_early, 0u);
+  EXPECT_LE(mem_max_late, mem_early * 3 / 2) << "early " << mem_early << " late max " << mem_max_late;
+  // Independent bound: the kept box (with hysteresis) at full 2 cm resolution over the height band
+  // the camera can see (<= 0.35 m) could not hold more leaves than this.
+  const double bound = std::pow(2 * half / 0.02, 2) * (0.35 / 0.02) * 8.0 / 7.0;
+  EXPECT_LT(static_cast<double>(nodes_max_late), bound);
+}
+
+TEST(EdgeDetector, StepAndUnknownPropagation) {
+  ElevationGrid g;
+  g.rows = 10;
+  g.cols = 8;
+  g.resolution = 0.02;
+  g.elevation.assign(80, 0.f);
+  for (int i = 5; i < 10; ++i)
+    for (int j = 0; j < 8; ++j) g.elevation[i * 8 + j] = 0.1f;  // step between rows 4 and 5
+  g.elevation[2 * 8 + 2] = std::numeric_limits<float>::quiet_NaN();
+  computeEdges(EdgeDetectorConfig{}, g);
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const float e = g.at(g.edge, i, j);
+      const bool border = i == 0 || j == 0 || i == 9 || j == 7;
+      const bool near_nan = std::abs(i - 2) <= 1 && std::abs(j - 2) <= 1;
+      if (border || near_nan) {
+        EXPECT_TRUE(std::isnan(e)) << i << "," << j;
+      } else if (i == 4 || i == 5) {
+        EXPECT_FLOAT_EQ(e, 0.1f) << i << "," << j;
+      } else {
+        EXPECT_FLOAT_EQ(e, 0.f) << i << "," << j;
+      }
+    }
+}
+
+TEST(Config, ValidateNamesParameterValueAndRange) {
+  TerrainMapConfig m;
+  m.resolution = 0.0;
+  try {
+    m.validate();
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.param(), "terrain_map.resolution");
+    EXPECT_NE(std::string(e.what()).find("= 0 "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0.005, 0.5]"), std::string::npos) << e.what();
+  }
+  ElevationGridConfig g;
+  g.resolution = 0.03;
+  EXPECT_THROW(g.validate(0.02), ConfigError);
+  g.resolution = 0.04;
+  EXPECT_NO_THROW(g.validate(0.02));
+  CloudFilterConfig f;
+  f.max_depth = 0.05;
+  EXPECT_THROW(f.validate(), ConfigError);
+  EXPECT_THROW(insertModeFromString("fast"), ConfigError);
+}
