@@ -44,22 +44,22 @@ else()
 endif()
 
 # ---------------------------------------------------------------- ROS layer (nodelet)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodelets/foothold_planner_nodelet.cpp)
 add_library(${PROJECT_NAME}_nodelet src/nodelets/foothold_planner_nodelet.cpp src/ros/conversions.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet PUBLIC include ${catkin_INCLUDE_DIRS} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
-endif()
 
 # ---------------------------------------------------------------- benchmark
 add_executable(${PROJECT_NAME}_bench bench/planner_bench.cpp)
 target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core)
 
-install(TARGETS ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
@@ -68,4 +68,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_ndci_costmap_test ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_foothold_optimizer_test test/foothold_optimizer_test.cpp)
   target_link_libraries(${PROJECT_NAME}_foothold_optimizer_test ${PROJECT_NAME}_core gtest_main)
+
+  add_rostest_gtest(${PROJECT_NAME}_nodelet_rostest test/planner_nodelet.test test/planner_nodelet_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_nodelet_rostest PRIVATE include ${catkin_INCLUDE_DIRS}
+    ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+  target_link_libraries(${PROJECT_NAME}_nodelet_rostest ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
+    ${catkin_LIBRARIES} gtest)
+  add_dependencies(${PROJECT_NAME}_nodelet_rostest ${${PROJECT_NAME}_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelet)
 endif()

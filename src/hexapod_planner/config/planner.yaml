@@ -1,0 +1,24 @@
+# hexapod_planner/FootholdPlannerNodelet parameters (private namespace). Validated at start-up
+# (include/hexapod_planner/ros/params.h); docs/planner.md explains each choice.
+
+# NDCI costmap (Eq. 1-2)
+sigma_cells: 2.0          # smoothing factor sigma = kernel half-extent, in cells [1, 10] (both axes;
+                          # sigma_x_cells / sigma_y_cells override per axis). 1 cell leaves zero-gradient
+                          # terraces at cell centres; 2-3 cells worked in closed loop.
+unknown_cost: 0.12        # [m] edge value given to unknown (NaN) cells and to the outside of the map [0, 10]
+
+# Foothold optimisation (Eq. 9-11)
+alpha: 1.0                # weight of sum_i J(h_i) [-] (0, 1e3]
+beta: 5.0                 # weight of D: stay near the preplanned footholds [1/m] (0, 1e4]
+gamma: 2.0                # weight of Q: adjust the group in the same direction [1/m] [0, 1e4]
+max_adjustment: 0.06      # Delta h_lim per axis [m] (0, 0.5]; a request's max_adjustment > 0 overrides it
+solver: lbfgs             # lbfgs | slsqp | mma | ccsaq | lm | grid
+seed_step: -1.0           # lattice seed for the continuous solvers [m]: < 0 map resolution, 0 off
+max_iterations: 200       # objective evaluations (NLopt) or iterations (LM) [1, 100000]
+max_time: 0.005           # [s] per solve (0, 10]; on the limit the best point found is used
+grid_step: 0.0            # lattice step of the "grid" solver [m]; <= 0: map resolution
+
+# ROS layer
+map_timeout: 1.0          # [s] a map older than this (request stamp - map stamp) -> STATUS_NO_MAP (0, 3600]
+costmap_scale: 0.12       # [m] J shown as occupancy 100 on /planner/costmap (0, 10]
+edge_marker_threshold: 0.02  # [m] optimised footholds with J above this are drawn red [0, 10]

@@ -1,0 +1,185 @@
+// FootholdPlannerNodelet: thin ROS layer over the planner core. Keeps the latest /elevation_map
+// (ConstPtr) with its NDCI costmap, answers each /foothold_request with a /foothold_plan (Eq. 9-11
+// against the latest map), and publishes rviz views (/planner/costmap, /planner/footholds) only when
+// someone listens.
+#include "hexapod_planner/foothold_optimizer.h"
+#include "hexapod_planner/ndci_costmap.h"
+#include "hexapod_planner/ros/conversions.h"
+#include "hexapod_planner/ros/params.h"
+
+#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_planner/FootholdRequest.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+namespace hexapod_planner {
+
+class FootholdPlannerNodelet : public nodelet::Nodelet {
+ private:
+  /// The latest map and what the core built from it (immutable once published to the callbacks).
+  struct MapState {
+    hexapod_perception::ElevationMap::ConstPtr msg;
+    GridLayer elevation;
+    std::unique_ptr<NdciCostmap> costmap;
+  };
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      params_ = ros_layer::loadPlannerParams(pnh);
+      optimizer_ = std::make_unique<FootholdOptimizer>(params_.optimizer);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    plan_pub_ = nh.advertise<FootholdPlan>("foothold_plan", 10);
+    costmap_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("planner/costmap", 1, true);
+    marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("planner/footholds", 1);
+    map_sub_ = nh.subscribe("elevation_map", 1, &FootholdPlannerNodelet::onMap, this);
+    request_sub_ = nh.subscribe("foothold_request", 10, &FootholdPlannerNodelet::onRequest, this);
+    NODELET_INFO("foothold planner: solver %s, alpha %.3g beta %.3g gamma %.3g, dh_lim %.3f m, sigma %.2f x %.2f cells",
+                 toString(params_.optimizer.solver).c_str(), params_.optimizer.alpha, params_.optimizer.beta,
+                 params_.optimizer.gamma, params_.optimizer.max_adjustment, params_.ndci.sigma_x_cells,
+                 params_.ndci.sigma_y_cells);
+  }
+
+  void onMap(const hexapod_perception::ElevationMap::ConstPtr& msg) {
+    auto state = std::make_shared<MapState>();
+    try {
+      state->msg = msg;
+      state->elevation = ros_layer::layerFromMsg(*msg, msg->elevation, "elevation");
+      state->costmap = std::make_unique<NdciCostmap>(ros_layer::layerFromMsg(*msg, msg->edge, "edge"), params_.ndci);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "ignoring elevation map: %s", e.what());
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      map_ = state;
+    }
+    if (costmap_pub_.getNumSubscribers() > 0) publishCostmap(*state);
+  }
+
+  std::shared_ptr<const MapState> latestMap() {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    return map_;
+  }
+
+  void onRequest(const FootholdRequest::ConstPtr& request) {
+    const std::string solver = toString(params_.optimizer.solver);
+    const std::shared_ptr<const MapState> map = latestMap();
+    FootholdPlan plan;
+    if (!request->legs.empty() && request->legs.size() != request->preplanned.size()) {
+      plan = ros_layer::fallbackPlan(*request, FootholdStatus::kSolverFailed, "legs and preplanned differ in size", solver);
+    } else if (!map) {
+      plan = ros_layer::fallbackPlan(*request, FootholdStatus::kNoMap, "no elevation map received", solver);
+    } else {
+      const ros::Time reference = request->header.stamp.isZero() ? ros::Time::now() : request->header.stamp;
+      const double age = (reference - map->msg->header.stamp).toSec();
+      const std::string& map_frame = map->msg->header.frame_id;
+      const std::string& request_frame = request->header.frame_id;
+      if (age > params_.map_timeout) {
+        plan = ros_layer::fallbackPlan(*request, FootholdStatus::kNoMap, "elevation map is stale (" + std::to_string(age) + " s old)", solver);
+      } else if (!map_frame.empty() && !request_frame.empty() && map_frame != request_frame) {
+        plan = ros_layer::fallbackPlan(*request, FootholdStatus::kNoMap,
+                                       "map frame '" + map_frame + "' differs from request frame '" + request_frame + "'", solver);
+      } else {
+        FootholdResult result;
+        {
+          std::lock_guard<std::mutex> lock(solve_mutex_);  // the optimizer reuses its solver objects
+          result = optimizer_->solve(*map->costmap, &map->elevation, ros_layer::preplannedFromMsg(*request),
+                                     request->max_adjustment);
+        }
+        plan = ros_layer::planFromResult(*request, result);
+      }
+    }
+    if (plan.status != FootholdPlan::STATUS_OK && plan.status != FootholdPlan::STATUS_MAX_ITERATIONS) {
+      NODELET_WARN_THROTTLE(2.0, "step %u: %s (preplanned footholds used)", plan.step_id, plan.status_text.c_str());
+    }
+    plan_pub_.publish(plan);
+    if (marker_pub_.getNumSubscribers() > 0) publishMarkers(plan, map.get());
+  }
+
+  /// The NDCI costmap sampled at the map's cell centres, J / costmap_scale as occupancy 0..100.
+  void publishCostmap(const MapState& state) {
+    const GridGeometry& g = state.costmap->geometry();
+    nav_msgs::OccupancyGrid grid;
+    grid.header = state.msg->header;
+    grid.info.map_load_time = state.msg->header.stamp;
+    grid.info.resolution = static_cast<float>(g.resolution);
+    grid.info.width = static_cast<std::uint32_t>(g.rows);   // OccupancyGrid x = our rows (along x)
+    grid.info.height = static_cast<std::uint32_t>(g.cols);  // OccupancyGrid y = our columns (along y)
+    grid.info.origin.position.x = g.origin.x();
+    grid.info.origin.position.y = g.origin.y();
+    grid.info.origin.orientation.w = 1.0;
+    grid.data.resize(static_cast<std::size_t>(g.rows) * g.cols);
+    for (int i = 0; i < g.rows; ++i) {
+      for (int j = 0; j < g.cols; ++j) {
+        const double j_value = state.costmap->evaluate(g.cellCenter(i, j));
+        grid.data[static_cast<std::size_t>(j) * g.rows + i] =
+            static_cast<std::int8_t>(std::clamp(std::lround(100.0 * j_value / params_.costmap_scale), 0L, 100L));
+      }
+    }
+    costmap_pub_.publish(grid);
+  }
+
+  /// Preplanned (orange) and optimised (green, red if still on an edge) footholds with connecting lines.
+  void publishMarkers(const FootholdPlan& plan, const MapState* map) {
+    visualization_msgs::MarkerArray array;
+    auto make = [&](int id, const char* ns, int type, double r, double g, double b) {
+      visualization_msgs::Marker m;
+      m.header = plan.header;
+      m.ns = ns;
+      m.id = id;
+      m.type = type;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1.0;
+      m.scale.x = m.scale.y = m.scale.z = type == visualization_msgs::Marker::LINE_LIST ? 0.005 : 0.03;
+      m.color.r = r;
+      m.color.g = g;
+      m.color.b = b;
+      m.color.a = 1.0;
+      m.lifetime = ros::Duration(2.0);
+      return m;
+    };
+    visualization_msgs::Marker pre = make(0, "preplanned", visualization_msgs::Marker::SPHERE_LIST, 1.0, 0.5, 0.0);
+    visualization_msgs::Marker opt = make(1, "optimised", visualization_msgs::Marker::SPHERE_LIST, 0.0, 0.8, 0.0);
+    visualization_msgs::Marker lines = make(2, "adjustment", visualization_msgs::Marker::LINE_LIST, 1.0, 1.0, 1.0);
+    for (std::size_t i = 0; i < plan.footholds.size() && i < plan.preplanned.size(); ++i) {
+      pre.points.push_back(plan.preplanned[i]);
+      opt.points.push_back(plan.footholds[i]);
+      std_msgs::ColorRGBA c = opt.color;
+      if (map && map->costmap->evaluate(Eigen::Vector2d(plan.footholds[i].x, plan.footholds[i].y)) >
+                     params_.edge_marker_threshold) {
+        c.r = 1.0;
+        c.g = 0.0;
+      }
+      opt.colors.push_back(c);
+      lines.points.push_back(plan.preplanned[i]);
+      lines.points.push_back(plan.footholds[i]);
+    }
+    array.markers = {pre, opt, lines};
+    marker_pub_.publish(array);
+  }
+
+  ros_layer::PlannerParams params_;
+  std::unique_ptr<FootholdOptimizer> optimizer_;
+  std::mutex map_mutex_, solve_mutex_;
+  std::shared_ptr<const MapState> map_;
+  ros::Publisher plan_pub_, costmap_pub_, marker_pub_;
+  ros::Subscriber map_sub_, request_sub_;
+};
+
+}  // namespace hexapod_planner
+
+PLUGINLIB_EXPORT_CLASS(hexapod_planner::FootholdPlannerNodelet, nodelet::Nodelet)

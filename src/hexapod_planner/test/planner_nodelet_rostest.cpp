@@ -1,0 +1,198 @@
+// rostest of FootholdPlannerNodelet: a synthetic ElevationMap with one known edge (a 0.12 m step at
+// x = 0) and FootholdRequests; the plan must echo the step, stay in the box, move the foot off the edge
+// and equal the core library's answer on the same input; without a (fresh) map: STATUS_NO_MAP and the
+// preplanned footholds.
+#include "hexapod_planner/foothold_optimizer.h"
+#include "hexapod_planner/ndci_costmap.h"
+#include "hexapod_planner/ros/conversions.h"
+#include "hexapod_planner/ros/params.h"
+#include "hexapod_planner/synthetic_terrain.h"
+
+#include <gtest/gtest.h>
+#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_planner/FootholdRequest.h>
+#include <ros/ros.h>
+
+#include <mutex>
+
+namespace hexapod_planner {
+namespace {
+
+class PlannerNodeletTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    request_pub_ = nh_.advertise<FootholdRequest>("foothold_request", 10);
+    map_pub_ = nh_.advertise<hexapod_perception::ElevationMap>("elevation_map", 1, true);
+    plan_sub_ = nh_.subscribe("foothold_plan", 10, &PlannerNodeletTest::onPlan, this);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
+    while ((request_pub_.getNumSubscribers() == 0 || plan_sub_.getNumPublishers() == 0) && ros::WallTime::now() < deadline) {
+      ros::WallDuration(0.05).sleep();
+    }
+    ASSERT_GT(request_pub_.getNumSubscribers(), 0u) << "the planner nodelet did not subscribe /foothold_request";
+  }
+
+  void onPlan(const FootholdPlan::ConstPtr& plan) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    plans_.push_back(plan);
+  }
+
+  /// Publishes @p request (re-sending every 0.5 s) until a plan for its step arrives that satisfies
+  /// @p accept; returns it (null on timeout).
+  template <typename Accept>
+  FootholdPlan::ConstPtr solve(const FootholdRequest& request, Accept accept) {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(15.0);
+    ros::WallTime resend;
+    while (ros::WallTime::now() < deadline) {
+      if (ros::WallTime::now() >= resend) {
+        request_pub_.publish(request);
+        resend = ros::WallTime::now() + ros::WallDuration(0.5);
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& plan : plans_) {
+          if (plan->step_id == request.step_id && accept(*plan)) return plan;
+        }
+      }
+      ros::WallDuration(0.01).sleep();
+    }
+    return nullptr;
+  }
+
+  static hexapod_perception::ElevationMap stepMap(const ros::Time& stamp) {
+    GridGeometry g;
+    g.resolution = 0.02;
+    g.rows = 100;
+    g.cols = 50;
+    g.origin = {-1.0, -0.5};
+    TerrainBox box;
+    box.center = {0.5, 0.0};  // x in [0, 1]: a 0.12 m step at x = 0 across the whole map
+    box.length = 1.0;
+    box.width = 2.0;
+    const GridLayer elevation = makeBoxElevation(g, {box});
+    const GridLayer edge = edgeMapFromElevation(elevation);
+    hexapod_perception::ElevationMap map;
+    map.header.stamp = stamp;
+    map.header.frame_id = "odom";
+    map.resolution = g.resolution;
+    map.rows = g.rows;
+    map.cols = g.cols;
+    map.origin.x = g.origin.x();
+    map.origin.y = g.origin.y();
+    map.elevation = elevation.data();
+    map.edge = edge.data();
+    map.edge[5 * 50 + 7] = NAN;  // an unknown cell far from the feet
+    return map;
+  }
+
+  static FootholdRequest tripodRequest(std::uint32_t step, const ros::Time& stamp) {
+    FootholdRequest r;
+    r.header.stamp = stamp;
+    r.header.frame_id = "odom";
+    r.step_id = step;
+    r.swing_group = FootholdRequest::GROUP_A;
+    r.legs = {0, 2, 4};
+    geometry_msgs::Point p;
+    p.x = -0.006;  // on the edge, on the low side
+    p.y = 0.0;
+    p.z = 0.0;
+    r.preplanned.push_back(p);
+    p.x = -0.6;
+    p.y = -0.3;
+    r.preplanned.push_back(p);
+    p.x = -0.6;
+    p.y = 0.3;
+    r.preplanned.push_back(p);
+    r.max_adjustment = 0.0;  // planner default
+    r.deadline = 0.05;
+    return r;
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher request_pub_, map_pub_;
+  ros::Subscriber plan_sub_;
+  std::mutex mutex_;
+  std::vector<FootholdPlan::ConstPtr> plans_;
+};
+
+// Runs first (gtest keeps the file order): no map has been published yet.
+TEST_F(PlannerNodeletTest, WithoutMapReturnsNoMapAndPreplanned) {
+  const FootholdRequest request = tripodRequest(7, ros::Time::now());
+  const FootholdPlan::ConstPtr plan = solve(request, [](const FootholdPlan&) { return true; });
+  ASSERT_TRUE(plan) << "no plan received";
+  EXPECT_EQ(plan->status, FootholdPlan::STATUS_NO_MAP) << plan->status_text;
+  ASSERT_EQ(plan->footholds.size(), request.preplanned.size());
+  for (std::size_t i = 0; i < request.preplanned.size(); ++i) {
+    EXPECT_EQ(plan->footholds[i].x, request.preplanned[i].x);
+    EXPECT_EQ(plan->footholds[i].y, request.preplanned[i].y);
+    EXPECT_EQ(plan->footholds[i].z, request.preplanned[i].z);
+  }
+  EXPECT_EQ(plan->legs, request.legs);
+}
+
+TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
+  const ros::Time stamp = ros::Time::now();
+  const hexapod_perception::ElevationMap map = stepMap(stamp);
+  map_pub_.publish(map);
+  const FootholdRequest request = tripodRequest(42, stamp + ros::Duration(0.1));
+  const FootholdPlan::ConstPtr plan =
+      solve(request, [](const FootholdPlan& p) { return p.status != FootholdPlan::STATUS_NO_MAP; });
+  ASSERT_TRUE(plan) << "no plan with a map received";
+  EXPECT_EQ(plan->step_id, 42u);
+  EXPECT_EQ(plan->swing_group, request.swing_group);
+  EXPECT_EQ(plan->legs, request.legs);
+  EXPECT_EQ(plan->header.stamp, request.header.stamp);
+  EXPECT_EQ(plan->status, FootholdPlan::STATUS_OK) << plan->status_text;
+  ASSERT_EQ(plan->footholds.size(), 3u);
+
+  // The nodelet's parameters (from its private namespace) give the core configuration.
+  std::string planner_ns = "/foothold_planner";
+  ros::NodeHandle("~").getParam("planner_ns", planner_ns);
+  const ros_layer::PlannerParams params = ros_layer::loadPlannerParams(ros::NodeHandle(planner_ns));
+  const double lim = params.optimizer.max_adjustment;
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LE(std::abs(plan->footholds[i].x - request.preplanned[i].x), lim + 1e-12);
+    EXPECT_LE(std::abs(plan->footholds[i].y - request.preplanned[i].y), lim + 1e-12);
+  }
+  // Foot 0 leaves the edge towards the low side (-x) and ends on the ground (z = 0).
+  EXPECT_LT(plan->footholds[0].x, request.preplanned[0].x - 0.02);
+  EXPECT_NEAR(plan->footholds[0].y, 0.0, 1e-6);
+  EXPECT_NEAR(plan->footholds[0].z, 0.0, 1e-6);
+  EXPECT_LT(plan->cost_after, 0.2 * plan->cost_before);
+
+  // The core library on the same input.
+  const GridLayer elevation = ros_layer::layerFromMsg(map, map.elevation, "elevation");
+  const NdciCostmap costmap(ros_layer::layerFromMsg(map, map.edge, "edge"), params.ndci);
+  FootholdOptimizer optimizer(params.optimizer);
+  const FootholdResult core = optimizer.solve(costmap, &elevation, ros_layer::preplannedFromMsg(request), request.max_adjustment);
+  EXPECT_EQ(static_cast<int>(core.status), plan->status);
+  EXPECT_NEAR(core.cost_after, plan->cost_after, 1e-12);
+  EXPECT_NEAR(core.cost_before, plan->cost_before, 1e-12);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(core.footholds[i].x(), plan->footholds[i].x, 1e-12);
+    EXPECT_NEAR(core.footholds[i].y(), plan->footholds[i].y, 1e-12);
+    EXPECT_NEAR(core.footholds[i].z(), plan->footholds[i].z, 1e-12);
+  }
+  EXPECT_EQ(plan->solver, toString(params.optimizer.solver));
+
+  // A request much newer than the map (older than map_timeout): no map, preplanned footholds.
+  const FootholdRequest late = tripodRequest(43, stamp + ros::Duration(params.map_timeout + 5.0));
+  const FootholdPlan::ConstPtr stale = solve(late, [](const FootholdPlan&) { return true; });
+  ASSERT_TRUE(stale);
+  EXPECT_EQ(stale->status, FootholdPlan::STATUS_NO_MAP) << stale->status_text;
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(stale->footholds[i].x, late.preplanned[i].x);
+}
+
+}  // namespace
+}  // namespace hexapod_planner
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "planner_nodelet_rostest");
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return rc;
+}
