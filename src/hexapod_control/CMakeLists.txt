@@ -56,13 +56,43 @@ install(TARGETS ${PROJECT_NAME}_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
+# ---- closed loop without ROS: needs the simulator core (build/test-time only) ----------------------
+# The controller library does not depend on the simulator; only the harness, its tool, the closed-loop
+# test and the benchmark do. Looked up as an installed library so that a missing simulator only disables
+# these targets.
+find_path(HEXAPOD_SIM_INCLUDE_DIR hexapod_sim/simulator.h)
+find_library(HEXAPOD_SIM_CORE_LIBRARY hexapod_sim_core)
+find_path(HEXAPOD_SIM_TERRAIN_DIR strips.yaml PATH_SUFFIXES share/hexapod_sim/config/terrains)
+get_filename_component(HEXAPOD_DESCRIPTION_SHARE "${hexapod_description_DIR}/.." ABSOLUTE)
+if(HEXAPOD_SIM_INCLUDE_DIR AND HEXAPOD_SIM_CORE_LIBRARY AND HEXAPOD_SIM_TERRAIN_DIR)
+  set(HEXAPOD_HAVE_SIM TRUE)
+  add_library(${PROJECT_NAME}_harness STATIC tools/closed_loop_harness.cpp)
+  set_target_properties(${PROJECT_NAME}_harness PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${PROJECT_NAME}_harness PUBLIC ${HEXAPOD_SIM_INCLUDE_DIR})
+  target_link_libraries(${PROJECT_NAME}_harness PUBLIC ${PROJECT_NAME}_core ${HEXAPOD_SIM_CORE_LIBRARY})
+  add_executable(hexapod_closed_loop tools/closed_loop_main.cpp)
+  target_link_libraries(hexapod_closed_loop ${PROJECT_NAME}_harness)
+  target_compile_definitions(hexapod_closed_loop PRIVATE
+    HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}" HEXAPOD_SIM_TERRAIN_DIR="${HEXAPOD_SIM_TERRAIN_DIR}")
+  install(TARGETS hexapod_closed_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  message(WARNING "hexapod_sim core not installed (simulator.h: ${HEXAPOD_SIM_INCLUDE_DIR}, "
+    "library: ${HEXAPOD_SIM_CORE_LIBRARY}, terrains: ${HEXAPOD_SIM_TERRAIN_DIR}): closed-loop harness, "
+    "its test and tool are not built")
+endif()
+
 # ---- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  get_filename_component(HEXAPOD_DESCRIPTION_SHARE "${hexapod_description_DIR}/.." ABSOLUTE)
   foreach(t kinematics gait foothold swing balance controller)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core NLopt::nlopt gtest_main)
     target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE
       HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
   endforeach()
+  if(HEXAPOD_HAVE_SIM)
+    catkin_add_gtest(${PROJECT_NAME}_closed_loop_test test/closed_loop_test.cpp TIMEOUT 600)
+    target_link_libraries(${PROJECT_NAME}_closed_loop_test ${PROJECT_NAME}_harness gtest_main)
+    target_compile_definitions(${PROJECT_NAME}_closed_loop_test PRIVATE
+      HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}" HEXAPOD_SIM_TERRAIN_DIR="${HEXAPOD_SIM_TERRAIN_DIR}")
+  endif()
 endif()

@@ -1,0 +1,105 @@
+// Closed loop without ROS: the controller drives hexapod_sim's Bullet simulator in-process, lockstep at
+// 1 kHz. Judged on the simulator's ground truth (body pose, contacts, slip speed) with the shared
+// hexapod_sim::WalkMetrics rules. The targets are the acceptance figures.
+#include "../tools/closed_loop_harness.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace hexapod_control;
+
+namespace {
+const hexapod_description::RobotDescription& robot() {
+  static const auto r = harness::loadRobot(HEXAPOD_DESCRIPTION_DIR);
+  return r;
+}
+void print(const char* name, const harness::Result& r) {
+  std::printf("[%s] fell=%d err='%s' dist_x=%.3f mean_speed=%.4f lateral=%.4f yaw_total=%.2f deg drift=%.2f deg "
+              "slips=%d touchdowns=%d edge=%d stand_err=%.4f m stand_rp=%.3f deg qp_fail=%u rtf=%.1f\n",
+              name, r.fell, r.error.c_str(), r.distance_x, r.mean_speed, r.lateral_speed,
+              r.yaw_change_total * 180 / M_PI, r.heading_drift * 180 / M_PI, r.walk.slips, r.walk.touchdowns,
+              r.walk.edge_touchdowns, r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.qp_failures, r.rtf);
+}
+constexpr double kDeg = M_PI / 180.0;
+}  // namespace
+
+TEST(ClosedLoop, StandsTenSeconds) {
+  harness::Scenario s;
+  s.settle_time = s.controller.stand_up_duration + 1.0 + 10.0;  // stand-up, 1 s settling, 10 s judged
+  s.duration = 0.0;
+  s.tail_time = 0.0;
+  const auto r = harness::run(robot(), s);
+  print("stand", r);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_LT(r.height_err_max, 0.01);
+  EXPECT_LT(r.roll_pitch_max, 1.0 * kDeg);
+  EXPECT_EQ(r.qp_failures, 0u);
+}
+
+TEST(ClosedLoop, WalksThreeMetresOnFlat) {
+  harness::Scenario s;
+  s.command.vx = 0.2;
+  s.duration = 16.0;
+  s.stop_at_x = 3.0;
+  const auto r = harness::run(robot(), s);
+  print("walk", r);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.distance_x, 2.95);
+  EXPECT_NEAR(r.mean_speed, 0.2, 0.05 * 0.2);
+  EXPECT_LT(r.heading_drift, 3.0 * kDeg);
+  EXPECT_EQ(r.walk.slips, 0);
+  EXPECT_GT(r.walk.touchdowns, 100);  // it really stepped
+}
+
+TEST(ClosedLoop, TurnsNinetyDegreesInPlace) {
+  harness::Scenario s;
+  s.command.yaw_rate = 0.5;
+  s.duration = M_PI / 2 / 0.5;
+  s.tail_time = 1.5;
+  const auto r = harness::run(robot(), s);
+  print("turn", r);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.yaw_change_total, M_PI / 2, 5.0 * kDeg);
+  EXPECT_LT(r.distance, 0.1);
+  EXPECT_EQ(r.walk.slips, 0);
+}
+
+TEST(ClosedLoop, WalksSideways) {
+  harness::Scenario s;
+  s.command.vy = 0.1;
+  s.duration = 10.0;
+  const auto r = harness::run(robot(), s);
+  print("side", r);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.mean_speed, 0.1, 0.05 * 0.1);
+  EXPECT_LT(std::abs(r.lateral_speed), 0.01);
+  EXPECT_LT(r.heading_drift, 3.0 * kDeg);
+  EXPECT_EQ(r.walk.slips, 0);
+}
+
+TEST(ClosedLoop, CrossesTheStripsBlindOnThreeSeeds) {
+  int crossed = 0;
+  for (int seed : {1, 2, 3}) {
+    harness::Scenario s;
+    s.terrain_file = std::string(HEXAPOD_SIM_TERRAIN_DIR) + "/strips.yaml";
+    s.seed = seed;
+    s.command.vx = 0.15;
+    s.duration = 30.0;
+    s.stop_at_x = 3.0;  // past the first four strips
+    const auto r = harness::run(robot(), s);
+    char name[32];
+    std::snprintf(name, sizeof name, "strips seed %d", seed);
+    print(name, r);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_FALSE(r.fell) << "seed " << seed;
+    EXPECT_GE(r.distance_x, 2.9) << "seed " << seed;
+    crossed += !r.fell && r.distance_x >= 2.9;
+  }
+  EXPECT_EQ(crossed, 3);
+}

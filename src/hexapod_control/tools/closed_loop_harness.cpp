@@ -1,0 +1,188 @@
+#include "closed_loop_harness.h"
+
+#include <hexapod_sim/terrain.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace hexapod_control::harness {
+namespace {
+
+double yawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
+hexapod_sim::Terrain makeTerrain(const Scenario& s) {
+  if (s.terrain_file.empty()) return hexapod_sim::flatTerrain(0.0);
+  if (s.seed < 0) return hexapod_sim::loadTerrainFile(s.terrain_file);
+  std::ifstream in(s.terrain_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = std::regex_replace(ss.str(), std::regex("seed:\\s*[0-9]+"), "seed: " + std::to_string(s.seed));
+  const auto slash = s.terrain_file.find_last_of('/');
+  return hexapod_sim::parseTerrainYaml(text, s.terrain_file, slash == std::string::npos ? "." : s.terrain_file.substr(0, slash));
+}
+
+RobotState toRobotState(const hexapod_sim::SimState& st) {
+  RobotState r;
+  r.position = st.base_position;
+  r.orientation = st.base_orientation;
+  r.linear_velocity = st.base_linear_velocity;
+  r.angular_velocity = st.base_angular_velocity_world;
+  r.q = st.q;
+  r.qd = st.qd;
+  r.contacts.resize(st.feet.size());
+  for (size_t i = 0; i < st.feet.size(); ++i) {
+    r.contacts[i].in_contact = st.feet[i].in_contact;
+    r.contacts[i].normal_force = st.feet[i].normal_force;
+    r.contacts[i].point = st.feet[i].point;
+    r.contacts[i].normal = st.feet[i].normal;
+    r.contacts[i].slip_speed = st.feet[i].slip_speed;
+  }
+  return r;
+}
+
+}  // namespace
+
+hexapod_description::RobotDescription loadRobot(const std::string& dir) {
+  return hexapod_description::loadRobotDescription(dir + "/urdf/hexapod.urdf", dir + "/config/robot.yaml");
+}
+
+Result run(const hexapod_description::RobotDescription& robot, const Scenario& s,
+           const std::function<void(double, const hexapod_sim::SimState&, const Controller&)>& on_tick) {
+  Result res;
+  const hexapod_sim::Terrain terrain = makeTerrain(s);
+  hexapod_sim::SimConfig sc;
+  const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
+  sc.spawn_q = hexapod_sim::nominalStanceJointPositions(robot, s.controller.nominal_reach, depth);
+  sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
+  hexapod_sim::Simulator sim(robot, terrain, sc);
+  Controller ctrl(robot, s.controller);
+  if (!s.blind && s.use_true_heights)
+    ctrl.setHeightFunction([&terrain](double x, double y) { return hexapod_sim::terrainHeightAt(terrain, x, y); });
+  hexapod_sim::WalkMetrics metrics(robot.numLegs(), &terrain);
+
+  const double dt = sim.config().dt;
+  const double t_cmd0 = s.settle_time, t_cmd1 = s.settle_time + s.duration;
+  const double t_end = t_cmd1 + s.tail_time;
+  const double stand_window0 = std::min(s.controller.stand_up_duration + 1.0, t_cmd0);
+  bool commanding = false, stopped_early = false;
+  Eigen::Vector3d p_cmd0 = Eigen::Vector3d::Zero();
+  double yaw0 = 0, yaw_prev = 0, yaw_unwrapped = 0, t_stop = t_cmd1;
+  // steady window for the mean speed: skip the first 1.5 s of the command (acceleration)
+  Eigen::Vector3d p_steady0 = Eigen::Vector3d::Zero();
+  double t_steady0 = -1;
+  std::vector<double> tick_us;
+  tick_us.reserve(static_cast<size_t>(t_end / dt) + 10);
+  const auto wall0 = std::chrono::steady_clock::now();
+  hexapod_sim::JointCommandData sim_cmd;
+  std::vector<bool> contact(robot.numLegs());
+  std::vector<double> slip(robot.numLegs());
+  std::vector<Eigen::Vector3d> cpoint(robot.numLegs());
+  try {
+    while (sim.time() < t_end) {
+      const hexapod_sim::SimState& st = sim.state();
+      const double t = st.time;
+      const double yaw = yawOf(st.base_orientation);
+      yaw_unwrapped += std::remainder(yaw - yaw_prev, 2 * M_PI);
+      yaw_prev = yaw;
+      VelocityCommand cmd;
+      const bool in_cmd = t >= t_cmd0 && t < t_cmd1 && !stopped_early;
+      if (in_cmd) cmd = s.command;
+      if (in_cmd && !commanding) {
+        commanding = true;
+        p_cmd0 = st.base_position;
+        yaw0 = yaw_unwrapped;
+      }
+      if (commanding && t_steady0 < 0 && t >= t_cmd0 + 1.5) {
+        t_steady0 = t;
+        p_steady0 = st.base_position;
+      }
+      if (commanding && !stopped_early && st.base_position.x() > s.stop_at_x) {
+        stopped_early = true;
+        t_stop = t;
+      }
+      if (commanding && (t >= t_cmd1 || stopped_early) && res.distance == 0.0) {
+        const Eigen::Vector3d d = st.base_position - p_cmd0;
+        res.distance_x = d.x();
+        res.distance = d.head<2>().norm();
+        res.yaw_change = yaw_unwrapped - yaw0;
+        if (t_steady0 >= 0 && t > t_steady0 + 0.5) {
+          const Eigen::Vector3d ds = st.base_position - p_steady0;
+          const double T = t - t_steady0;
+          Eigen::Vector2d dir(s.command.vx, s.command.vy);
+          if (dir.norm() > 1e-9) {
+            dir = Eigen::Rotation2Dd(yaw0) * dir.normalized();
+            res.mean_speed = ds.head<2>().dot(dir) / T;
+            res.lateral_speed = (ds.x() * -dir.y() + ds.y() * dir.x()) / T;
+          }
+        }
+      }
+      const auto c0 = std::chrono::steady_clock::now();
+      const JointCommandData jc = ctrl.update(toRobotState(st), cmd, t);
+      tick_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count());
+      sim_cmd.position = jc.position;
+      sim_cmd.velocity = jc.velocity;
+      sim_cmd.effort = jc.effort;
+      sim_cmd.kp = jc.kp;
+      sim_cmd.kd = jc.kd;
+      std::string why;
+      if (!sim.setCommand(sim_cmd, &why)) {
+        res.error = "command rejected: " + why;
+        break;
+      }
+      sim.step();
+      const hexapod_sim::SimState& st2 = sim.state();
+      for (int i = 0; i < robot.numLegs(); ++i) {
+        contact[i] = st2.feet[i].in_contact;
+        slip[i] = st2.feet[i].slip_speed;
+        cpoint[i] = st2.feet[i].point;
+      }
+      const bool recording = commanding && st2.time <= std::max(t_stop, t_cmd1) + 0.5;
+      metrics.update(st2.time, contact, slip, cpoint, st2.base_position, st2.base_orientation, recording);
+      if (st2.time >= stand_window0 && st2.time < t_cmd0) {
+        const double zt = ctrl.bodyTarget().position.z();
+        res.height_err_max = std::max(res.height_err_max, std::abs(st2.base_position.z() - zt));
+        const Eigen::Matrix3d r = st2.base_orientation.toRotationMatrix();
+        const double roll = std::atan2(r(2, 1), r(2, 2)), pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+        res.roll_pitch_max = std::max({res.roll_pitch_max, std::abs(roll), std::abs(pitch)});
+      }
+      if (on_tick) on_tick(st2.time, st2, ctrl);
+      // fall detection over the whole run (not only the recorded window)
+      const Eigen::Matrix3d r = st2.base_orientation.toRotationMatrix();
+      double ground = hexapod_sim::terrainHeightAt(terrain, st2.base_position.x(), st2.base_position.y());
+      if (!std::isfinite(ground)) ground = 0.0;
+      if (st2.base_position.z() - ground < 0.08 || r(2, 2) < std::cos(0.6)) {
+        res.fell = true;
+        break;
+      }
+    }
+  } catch (const std::exception& e) {
+    res.error = e.what();
+  }
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.sim_time = sim.time();
+  res.rtf = res.wall_time > 0 ? res.sim_time / res.wall_time : 0.0;
+  res.walk = metrics.totals();
+  res.fell = res.fell || res.walk.fell;
+  const double expected_yaw = s.command.yaw_rate * ((stopped_early ? t_stop : t_cmd1) - t_cmd0);
+  res.yaw_change_total = commanding ? yaw_unwrapped - yaw0 : 0.0;
+  res.commanded_yaw = expected_yaw;
+  res.heading_drift = std::abs(res.yaw_change_total - expected_yaw);
+  res.qp_failures = ctrl.qpFailures();
+  res.steps = ctrl.currentStep();
+  res.final_x = sim.state().base_position.x();
+  if (!tick_us.empty()) {
+    std::sort(tick_us.begin(), tick_us.end());
+    res.tick_us_median = tick_us[tick_us.size() / 2];
+    res.tick_us_p99 = tick_us[std::min(tick_us.size() - 1, static_cast<size_t>(0.99 * tick_us.size()))];
+  }
+  return res;
+}
+
+}  // namespace hexapod_control::harness

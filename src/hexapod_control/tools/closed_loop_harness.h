@@ -1,0 +1,61 @@
+// ROS-free closed loop: hexapod_sim::Simulator (Bullet) + hexapod_control::Controller in one process,
+// lockstep at the simulator's tick. Used by test/closed_loop_test.cpp, the hexapod_closed_loop tool and
+// the benchmark. Not part of the controller library (which must not depend on the simulator).
+#pragma once
+
+#include "hexapod_control/controller.h"
+
+#include <hexapod_description/robot_description.h>
+#include <hexapod_sim/simulator.h>
+#include <hexapod_sim/walk_metrics.h>
+
+#include <functional>
+#include <string>
+
+namespace hexapod_control::harness {
+
+struct Scenario {
+  std::string terrain_file;          ///< hexapod_sim terrain YAML; empty = flat
+  int seed = -1;                     ///< >= 0: replaces the generator seeds in the terrain file
+  double settle_time = 3.0;          ///< stand-up + standing before the command starts [s]
+  double duration = 10.0;            ///< command time [s]
+  double tail_time = 1.0;            ///< zero command after it [s]
+  VelocityCommand command;           ///< constant command during `duration`
+  double stop_at_x = 1e9;            ///< end the command early once the body passes this x [m]
+  bool blind = true;                 ///< no height function (the planner is off)
+  bool use_true_heights = false;     ///< give Eq. 3 the true terrain heights (a perfect elevation map)
+  Controller::Config controller;
+};
+
+struct Result {
+  bool fell = false;
+  std::string error;                 ///< simulator error, if any
+  double sim_time = 0.0;             ///< [s]
+  double wall_time = 0.0;            ///< [s]
+  double rtf = 0.0;                  ///< sim_time / wall_time
+  double distance_x = 0.0;           ///< body displacement along x during the command [m]
+  double distance = 0.0;             ///< planar displacement during the command [m]
+  double mean_speed = 0.0;           ///< along the commanded direction over the steady window [m/s]
+  double lateral_speed = 0.0;        ///< perpendicular [m/s]
+  double yaw_change = 0.0;           ///< [rad] over the command
+  double yaw_change_total = 0.0;     ///< [rad] from the command start to the end of the run (after the
+                                     ///< stop ramp: the ramp-up lag and the ramp-down overrun cancel)
+  double commanded_yaw = 0.0;        ///< yaw rate x command time [rad]
+  double heading_drift = 0.0;        ///< |yaw_change_total - commanded_yaw| [rad]
+  double height_err_max = 0.0;       ///< standing window: max |z - z_target| [m]
+  double roll_pitch_max = 0.0;       ///< standing window [rad]
+  hexapod_sim::WalkMetrics::Totals walk;  ///< during the command (slips, touchdowns, edges, variance)
+  unsigned qp_failures = 0;
+  unsigned steps = 0;
+  double final_x = 0.0;
+  double tick_us_median = 0.0, tick_us_p99 = 0.0;  ///< controller update() wall time
+};
+
+/// Runs one scenario. `on_tick` (optional) sees every tick.
+Result run(const hexapod_description::RobotDescription& robot, const Scenario& s,
+           const std::function<void(double t, const hexapod_sim::SimState&, const Controller&)>& on_tick = nullptr);
+
+/// Robot description from the installed hexapod_description share directory.
+hexapod_description::RobotDescription loadRobot(const std::string& description_dir);
+
+}  // namespace hexapod_control::harness

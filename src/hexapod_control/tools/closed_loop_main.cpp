@@ -1,0 +1,97 @@
+// hexapod_closed_loop: runs one closed-loop scenario (Bullet + controller, no ROS) and prints metrics.
+//   hexapod_closed_loop [--scenario stand|walk|turn|side|strips] [--seed N] [--vx V] [--vy V] [--wz W]
+//                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--trace FILE]
+#include "closed_loop_harness.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#ifndef HEXAPOD_DESCRIPTION_DIR
+#define HEXAPOD_DESCRIPTION_DIR ""
+#endif
+#ifndef HEXAPOD_SIM_TERRAIN_DIR
+#define HEXAPOD_SIM_TERRAIN_DIR ""
+#endif
+
+using namespace hexapod_control;
+
+int main(int argc, char** argv) {
+  std::string scenario = "walk", trace, desc_dir = HEXAPOD_DESCRIPTION_DIR, terrain_dir = HEXAPOD_SIM_TERRAIN_DIR;
+  harness::Scenario s;
+  s.command.vx = 0.2;
+  s.duration = 15.0;
+  bool vx_set = false, dur_set = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "missing value for %s\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenario") scenario = next();
+    else if (a == "--seed") s.seed = std::atoi(next());
+    else if (a == "--vx") { s.command.vx = std::atof(next()); vx_set = true; }
+    else if (a == "--vy") s.command.vy = std::atof(next());
+    else if (a == "--wz") s.command.yaw_rate = std::atof(next());
+    else if (a == "--duration") { s.duration = std::atof(next()); dur_set = true; }
+    else if (a == "--stop-x") s.stop_at_x = std::atof(next());
+    else if (a == "--tsw") s.controller.gait.swing_duration = s.controller.gait.stance_duration = std::atof(next());
+    else if (a == "--hz") s.controller.swing.step_height = std::atof(next());
+    else if (a == "--height") s.controller.body.body_height = std::atof(next());
+    else if (a == "--no-wait") s.controller.gait.wait_for_touchdown = false;
+    else if (a == "--trace") trace = next();
+    else if (a == "--description-dir") desc_dir = next();
+    else if (a == "--terrain-dir") terrain_dir = next();
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (scenario == "stand") {
+    s.command = VelocityCommand();
+    s.settle_time = 12.0;
+    s.duration = 0.0;
+    s.tail_time = 0.0;
+  } else if (scenario == "turn") {
+    if (!vx_set) s.command.vx = 0.0;
+    if (s.command.yaw_rate == 0.0) s.command.yaw_rate = 0.5;
+    if (!dur_set) s.duration = M_PI / 2 / std::abs(s.command.yaw_rate);
+  } else if (scenario == "side") {
+    if (!vx_set) s.command.vx = 0.0;
+    if (s.command.vy == 0.0) s.command.vy = 0.1;
+    if (!dur_set) s.duration = 10.0;
+  } else if (scenario == "strips") {
+    s.terrain_file = terrain_dir + "/strips.yaml";
+    if (!vx_set) s.command.vx = 0.15;
+    if (!dur_set) s.duration = 30.0;
+    if (s.stop_at_x > 1e8) s.stop_at_x = 3.0;
+  } else if (scenario != "walk") {
+    std::fprintf(stderr, "unknown scenario %s\n", scenario.c_str());
+    return 2;
+  }
+  std::ofstream tr;
+  if (!trace.empty()) tr.open(trace);
+  const auto robot = harness::loadRobot(desc_dir);
+  const auto r = harness::run(robot, s, [&](double t, const hexapod_sim::SimState& st, const Controller& c) {
+    if (!tr.is_open() || static_cast<long>(std::lround(t * 1000)) % 10) return;
+    tr << t << ' ' << st.base_position.transpose() << ' ' << c.bodyTarget().position.transpose() << ' '
+       << static_cast<int>(c.mode());
+    for (const auto& l : c.legs()) tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z();
+    tr << '\n';
+  });
+  std::printf("scenario=%s seed=%d fell=%d error='%s' sim_time=%.2f rtf=%.1f dist_x=%.3f dist=%.3f mean_speed=%.4f "
+              "lateral_speed=%.4f yaw_change_deg=%.2f yaw_total_deg=%.2f heading_drift_deg=%.2f stand_height_err=%.4f "
+              "stand_roll_pitch_deg=%.3f slips=%d touchdowns=%d edge_touchdowns=%d roll_var=%.2e pitch_var=%.2e "
+              "qp_failures=%u steps=%u final_x=%.3f tick_us_median=%.2f tick_us_p99=%.2f\n",
+              scenario.c_str(), s.seed, r.fell, r.error.c_str(), r.sim_time, r.rtf, r.distance_x, r.distance,
+              r.mean_speed, r.lateral_speed, r.yaw_change * 180 / M_PI, r.yaw_change_total * 180 / M_PI, r.heading_drift * 180 / M_PI,
+              r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.walk.slips, r.walk.touchdowns,
+              r.walk.edge_touchdowns, r.walk.roll_variance, r.walk.pitch_variance, r.qp_failures, r.steps, r.final_x,
+              r.tick_us_median, r.tick_us_p99);
+  return r.fell || !r.error.empty() ? 1 : 0;
+}
