@@ -12,7 +12,18 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>tf2_ros</depend>
   <depend>hexapod_description</depend>
+  <depend>eigen</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
+  <depend>bullet</depend>
+  <depend>embree</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -181,8 +181,10 @@ class Simulator {
   const std::vector<RobotShape>& robotShapes() const;
 
   /// Bullet ray test of the whole world (terrain and robot) from `from` to `to` in odom: the hit
-  /// fraction in [0, 1], or a value > 1 for no hit. `normal` receives the hit normal if not null.
-  double rayTest(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Eigen::Vector3d* normal = nullptr) const;
+  /// fraction in [0, 1], or a value > 1 for no hit. `normal` receives the hit normal if not null;
+  /// with include_robot false only the terrain is tested.
+  double rayTest(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Eigen::Vector3d* normal = nullptr,
+                 bool include_robot = true) const;
 
   /// Bullet internals for advanced use (btMultiBodyDynamicsWorld*, btMultiBody*).
   void* bulletWorld() const;

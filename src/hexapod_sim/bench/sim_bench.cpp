@@ -1,0 +1,108 @@
+// Benchmarks of the simulator core (no ROS): physics step time standing and walking (a scripted
+// tripod leg motion) on each shipped terrain, and depth-camera frame time at three resolutions.
+// Prints `BENCH sim.physics.<terrain>[.walking] median_us= p99_us= rtf=` and
+// `BENCH sim.camera.<W>x<H>[.bullet] median_ms= p99_ms=`.
+#include <hexapod_description/robot_description.h>
+#include <hexapod_sim/depth_camera.h>
+#include <hexapod_sim/simulator.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+using namespace hexapod_sim;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kDir = HEXAPOD_SIM_DIR;
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+std::string path(const std::string& rel) {
+  // installed layout first (share/hexapod_sim), then the source tree
+  return kDir + "/" + rel;
+}
+
+void physics(const hexapod_description::RobotDescription& desc, const std::string& terrain, bool walking) {
+  SimConfig cfg;
+  cfg.spawn_q = nominalStanceJointPositions(desc);
+  cfg.spawn_position.z() = 0.27;
+  Simulator sim(desc, loadTerrainFile(path("config/terrains/" + terrain + ".yaml")), cfg);
+  JointCommandData cmd = JointCommandData::hold(cfg.spawn_q, 200.0, 4.0);
+  sim.setCommand(cmd);
+  for (int k = 0; k < 500; ++k) sim.step();
+  const int n = 4000;
+  std::vector<double> us;
+  us.reserve(n);
+  for (int k = 0; k < n; ++k) {
+    if (walking) {  // tripods alternately lift and swing their hips at 1 Hz
+      const double ph = 2 * M_PI * sim.time();
+      for (const auto& leg : desc.legs) {
+        const bool a = (leg.index % 2) == 0;
+        const double s = a ? std::sin(ph) : -std::sin(ph);
+        cmd.position[3 * leg.index] = cfg.spawn_q[3 * leg.index] + 0.25 * std::cos(ph) * (a ? 1 : -1);
+        cmd.position[3 * leg.index + 1] = cfg.spawn_q[3 * leg.index + 1] + 0.35 * std::max(0.0, s);
+      }
+      sim.setCommand(cmd);
+    }
+    const auto t0 = Clock::now();
+    sim.step();
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  double mean = 0;
+  for (double u : us) mean += u;
+  mean /= n;
+  std::printf("BENCH sim.physics.%s%s median_us=%.1f p99_us=%.1f rtf=%.1f\n", terrain.c_str(), walking ? ".walking" : "",
+              percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean);
+  std::fflush(stdout);
+}
+
+void camera(const hexapod_description::RobotDescription& desc, int w, int h, CameraConfig::Backend backend,
+            const std::string& terrain, int frames) {
+  SimConfig cfg;
+  cfg.spawn_q = nominalStanceJointPositions(desc);
+  Simulator sim(desc, loadTerrainFile(path("config/terrains/" + terrain + ".yaml")), cfg);
+  CameraConfig cc;
+  cc.width = w;
+  cc.height = h;
+  cc.backend = backend;
+  cc.noise_sigma0 = 0.001;
+  cc.noise_sigma_quadratic = 0.002;
+  DepthCamera cam(cc);
+  cam.render(sim);  // scene build
+  std::vector<double> ms;
+  for (int k = 0; k < frames; ++k) {
+    for (int s = 0; s < 33; ++s) sim.step();  // robot moves between frames (settling)
+    const auto t0 = Clock::now();
+    const DepthFrame f = cam.render(sim);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    if (f.points.empty()) std::fprintf(stderr, "empty frame\n");
+  }
+  std::printf("BENCH sim.camera.%dx%d%s median_ms=%.3f p99_ms=%.3f terrain=%s cpu_at_30hz_pct=%.1f\n", w, h,
+              backend == CameraConfig::kBullet ? ".bullet" : "", percentile(ms, 0.5), percentile(ms, 0.99),
+              terrain.c_str(), 3.0 * percentile(ms, 0.5));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main() {
+  const std::string desc_dir = kDir + "/../hexapod_description";
+  const auto desc = hexapod_description::loadRobotDescription(desc_dir + "/urdf/hexapod.urdf",
+                                                              desc_dir + "/config/robot.yaml");
+  for (const std::string t : {"flat", "strips", "stairs", "stepping_stones", "random_blocks"}) {
+    physics(desc, t, false);
+    physics(desc, t, true);
+  }
+  for (auto [w, h] : {std::pair{80, 60}, std::pair{160, 120}, std::pair{320, 240}})
+    camera(desc, w, h, CameraConfig::kEmbree, "strips", 60);
+  camera(desc, 160, 120, CameraConfig::kBullet, "strips", 10);
+  return 0;
+}

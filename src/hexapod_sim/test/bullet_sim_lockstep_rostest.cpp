@@ -1,0 +1,121 @@
+// rostest of bullet_sim in lockstep mode: the simulator advances exactly one tick per JointCommand
+// answering the last tick, waits while none arrives, and falls back to holding after the timeout.
+#include "stance_ik.h"
+
+#include <hexapod_description/FootContactArray.h>
+#include <hexapod_description/JointCommand.h>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+
+namespace {
+
+hexapod_description::RobotDescription desc;
+std::mutex mu;
+std::condition_variable cv;
+std::deque<uint64_t> ticks;  // /foot_contacts ticks in arrival order
+double last_clock = -1;
+
+/// Waits for the next tick message; returns false on timeout.
+bool nextTick(uint64_t* tick, double timeout) {
+  std::unique_lock<std::mutex> l(mu);
+  if (!cv.wait_for(l, std::chrono::duration<double>(timeout), [] { return !ticks.empty(); })) return false;
+  *tick = ticks.front();
+  ticks.pop_front();
+  return true;
+}
+size_t pending() {
+  std::lock_guard<std::mutex> l(mu);
+  return ticks.size();
+}
+
+}  // namespace
+
+TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10, false);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
+  ASSERT_GT(pub.getNumSubscribers(), 0u);
+  auto cmd = hexapod_sim_test::standingCommand(desc);
+  uint64_t k = 0;
+  ASSERT_TRUE(nextTick(&k, 10.0));
+  // drain whatever the start-up timeouts produced, then answer the newest tick
+  while (pending() > 0) ASSERT_TRUE(nextTick(&k, 1.0));
+  const uint64_t first = k;
+  const ros::WallTime t0 = ros::WallTime::now();
+  const int n = 500;
+  for (int i = 0; i < n; ++i) {
+    cmd.tick = k;
+    pub.publish(cmd);
+    uint64_t next = 0;
+    ASSERT_TRUE(nextTick(&next, 0.4)) << "no tick after answering " << k;
+    ASSERT_EQ(next, k + 1);
+    k = next;
+  }
+  const double wall = (ros::WallTime::now() - t0).toSec();
+  EXPECT_EQ(k, first + n);
+  ros::WallDuration(0.05).sleep();  // /clock travels on its own connection
+  {
+    std::lock_guard<std::mutex> l(mu);
+    EXPECT_NEAR(last_clock, 1e-3 * k, 1e-9);  // /clock is tick * dt
+  }
+  RecordProperty("round_trips_per_s", static_cast<int>(n / wall));
+  // without an answer the simulator waits ...
+  ros::WallDuration(0.3).sleep();
+  EXPECT_EQ(pending(), 0u);
+  // ... a stale answer does not release it ...
+  cmd.tick = k - 1;
+  pub.publish(cmd);
+  ros::WallDuration(0.1).sleep();
+  EXPECT_EQ(pending(), 0u);
+  // ... and after the 0.5 s timeout it goes ahead by exactly one tick holding the last command.
+  uint64_t next = 0;
+  ASSERT_TRUE(nextTick(&next, 1.0));
+  EXPECT_EQ(next, k + 1);
+  k = next;
+  ros::WallDuration(0.3).sleep();
+  EXPECT_EQ(pending(), 0u);
+  cmd.tick = k;
+  pub.publish(cmd);
+  ASSERT_TRUE(nextTick(&next, 0.4));
+  EXPECT_EQ(next, k + 1);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "bullet_sim_lockstep_rostest");
+  ros::NodeHandle nh, pnh("~");
+  std::string urdf, yaml;
+  pnh.getParam("urdf_path", urdf);
+  pnh.getParam("robot_yaml", yaml);
+  desc = hexapod_description::loadRobotDescription(urdf, yaml);
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  ros::Subscriber s1 = nh.subscribe<hexapod_description::FootContactArray>(
+      "/foot_contacts", 1000,
+      [](const hexapod_description::FootContactArray::ConstPtr& m) {
+        {
+          std::lock_guard<std::mutex> l(mu);
+          ticks.push_back(m->tick);
+        }
+        cv.notify_all();
+      },
+      ros::VoidConstPtr(), hints);
+  ros::Subscriber s2 = nh.subscribe<rosgraph_msgs::Clock>(
+      "/clock", 1000,
+      [](const rosgraph_msgs::Clock::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        last_clock = std::max(last_clock, m->clock.toSec());
+      },
+      ros::VoidConstPtr(), hints);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  return rc;
+}

@@ -1,0 +1,301 @@
+// Core simulator tests against independent truth: the URDF (via urdfdom and the description loader),
+// analytic mechanics (pendulum period, rest height, friction cone) and forward kinematics.
+#include "test_util.h"
+
+#include <hexapod_sim/simulator.h>
+
+#include <gtest/gtest.h>
+#include <urdf_model/model.h>
+
+#include <cmath>
+#include <random>
+
+using namespace hexapod_sim;
+using hexapod_sim_test::boxUrdf;
+using hexapod_sim_test::writeTemp;
+
+namespace {
+
+Eigen::Isometry3d rot(const Eigen::Vector3d& axis, double q) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(q, axis.normalized()).toRotationMatrix();
+  return t;
+}
+
+/// Foot centre by forward kinematics of the description (independent of the Bullet import).
+Eigen::Vector3d footFk(const hexapod_description::Leg& leg, const Eigen::Isometry3d& base, const Eigen::Vector3d& q) {
+  Eigen::Isometry3d t = base * leg.base_to_hip;
+  for (int k = 0; k < 3; ++k) t = t * leg.joints[k].origin * rot(leg.joints[k].axis, q[k]);
+  return (t * leg.shank_to_foot).translation();
+}
+
+}  // namespace
+
+TEST(SimulatorImport, MatchesUrdfMassJointsAxesLimits) {
+  const auto desc = hexapod_sim_test::loadDesc();
+  SimConfig cfg;
+  cfg.spawn_above_terrain = false;
+  cfg.spawn_position = Eigen::Vector3d(0, 0, 1.0);
+  Simulator sim(desc, flatTerrain(-5.0), cfg);
+  // mass: sum over the URDF links, read with urdfdom directly
+  double m = 0;
+  std::vector<urdf::LinkSharedPtr> links;
+  desc.model->getLinks(links);
+  int movable = 0;
+  for (const auto& l : links) {
+    if (l->inertial) m += l->inertial->mass;
+    if (l->parent_joint && l->parent_joint->type != urdf::Joint::FIXED) ++movable;
+  }
+  EXPECT_NEAR(sim.totalMass(), m, 1e-9);
+  EXPECT_EQ(sim.numBodyLinks(), movable);
+  ASSERT_EQ(sim.numJoints(), 18);
+  EXPECT_EQ(sim.jointNames(), desc.jointNames());
+  const Eigen::VectorXd lo = sim.jointLower(), hi = sim.jointUpper(), eff = sim.jointEffort();
+  for (int i = 0; i < 18; ++i) {
+    const auto j = desc.model->getJoint(sim.jointNames()[i]);
+    EXPECT_DOUBLE_EQ(lo[i], j->limits->lower);
+    EXPECT_DOUBLE_EQ(hi[i], j->limits->upper);
+    EXPECT_DOUBLE_EQ(eff[i], j->limits->effort);
+  }
+  // axes and forward kinematics at random joint angles inside the limits
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q(18);
+    for (int i = 0; i < 18; ++i) q[i] = std::uniform_real_distribution<double>(lo[i] + 0.05, hi[i] - 0.05)(rng);
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.linear() = Eigen::AngleAxisd(0.3 * trial, Eigen::Vector3d(0.2, 0.5, 1).normalized()).toRotationMatrix();
+    base.translation() = Eigen::Vector3d(0.1 * trial, -0.2, 1.0);
+    sim.resetRobot(base, q);
+    const Eigen::MatrixXd axes = sim.jointAxesWorld();
+    for (const auto& leg : desc.legs) {
+      const Eigen::Vector3d ql = q.segment<3>(3 * leg.index);
+      EXPECT_LT((sim.linkPose(leg.foot_link).translation() - footFk(leg, base, ql)).norm(), 1e-9) << leg.name;
+      Eigen::Isometry3d t = base * leg.base_to_hip;
+      for (int k = 0; k < 3; ++k) {
+        t = t * leg.joints[k].origin;
+        EXPECT_LT((axes.col(3 * leg.index + k) - t.linear() * leg.joints[k].axis).norm(), 1e-9);
+        t = t * rot(leg.joints[k].axis, ql[k]);
+      }
+    }
+    EXPECT_LT((sim.state().base_position - base.translation()).norm(), 1e-12);
+    EXPECT_LT(sim.state().q.cwiseAbs().maxCoeff() - q.cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(SimulatorImport, MissingJointOrFootIsAClearError) {
+  const std::string urdf = writeTemp(boxUrdf(0.2, 0.2, 0.1, 1.0), ".urdf");
+  try {
+    Simulator sim(urdf, {"no_such_joint"}, {}, flatTerrain());
+    FAIL() << "expected SimError";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_joint"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Simulator(urdf, {}, {"no_foot"}, flatTerrain()), SimError);
+  EXPECT_THROW(Simulator("/nonexistent.urdf", {}, {}, flatTerrain()), SimError);
+}
+
+TEST(SimulatorPhysics, PendulumPeriodMatchesAnalytic) {
+  // Compound pendulum about y: rod link with COM at L below the pivot, inertia Ic about its COM.
+  const double m = 1.0, L = 0.5, ic = 0.01, g = 9.81;
+  const std::string urdf = writeTemp(
+      "<robot name='p'><link name='world_anchor'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' "
+      "iyz='0' izz='1'/></inertial></link><link name='bob'><inertial><origin xyz='0 0 -0.5'/><mass value='1'/>"
+      "<inertia ixx='0.01' ixy='0' ixz='0' iyy='0.01' iyz='0' izz='0.01'/></inertial></link>"
+      "<joint name='hinge' type='continuous'><parent link='world_anchor'/><child link='bob'/><axis xyz='0 1 0'/>"
+      "<origin xyz='0 0 2'/></joint></robot>",
+      ".urdf");
+  SimConfig cfg;
+  cfg.fixed_base = true;
+  cfg.spawn_above_terrain = false;
+  cfg.spawn_position = Eigen::Vector3d::Zero();
+  cfg.spawn_q = Eigen::VectorXd::Constant(1, 0.05);
+  Simulator sim(urdf, {}, {}, flatTerrain(-10.0), cfg);
+  ASSERT_TRUE(sim.setCommand(JointCommandData::hold(Eigen::VectorXd::Zero(1), 0.0, 0.0)));
+  std::vector<double> crossings;
+  double prev = sim.state().q[0], late_amplitude = 0;
+  for (int k = 0; k < 10000; ++k) {
+    sim.step();
+    const double q = sim.state().q[0];
+    if (k > 8000) late_amplitude = std::max(late_amplitude, std::abs(q));
+    if (prev > 0 && q <= 0) crossings.push_back(sim.time() - 1e-3 * q / (q - prev));
+    prev = q;
+  }
+  ASSERT_GE(crossings.size(), 4u);
+  const double measured = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+  const double analytic = 2 * M_PI * std::sqrt((ic + m * L * L) / (m * g * L));
+  EXPECT_NEAR(measured, analytic, 0.02 * analytic);
+  EXPECT_NEAR(late_amplitude, 0.05, 0.002);  // no numerical damping to speak of
+}
+
+TEST(SimulatorPhysics, DroppedBoxRestsAtGeometricHeight) {
+  const std::string urdf = writeTemp(boxUrdf(0.3, 0.2, 0.1, 2.0), ".urdf");
+  SimConfig cfg;
+  cfg.spawn_above_terrain = true;
+  cfg.spawn_position = Eigen::Vector3d(0, 0, 0.4);
+  Simulator sim(urdf, {}, {}, flatTerrain(0.1), cfg);
+  EXPECT_NEAR(sim.state().base_position.z(), 0.5, 1e-9);  // spawn is relative to the terrain
+  for (int k = 0; k < 2000; ++k) sim.step();
+  EXPECT_NEAR(sim.state().base_position.z(), 0.1 + 0.05, 2e-3);
+  EXPECT_LT(sim.state().base_linear_velocity.norm(), 1e-3);
+  EXPECT_LT(sim.state().base_orientation.angularDistance(Eigen::Quaterniond::Identity()), 3e-3);
+}
+
+namespace {
+/// Displacement [m] of a body resting on ground tilted by `theta` (gravity tilted instead) after 1 s.
+double slideDistance(const std::string& urdf, const std::vector<std::string>& feet, double theta, double foot_mu,
+                     double link_mu, double ground_mu, double z0) {
+  SimConfig cfg;
+  cfg.gravity = 9.81 * Eigen::Vector3d(std::sin(theta), 0, -std::cos(theta));
+  cfg.foot_friction = foot_mu;
+  cfg.link_friction = link_mu;
+  cfg.ground_friction = ground_mu;
+  cfg.spawn_position = Eigen::Vector3d(0, 0, z0);
+  Simulator sim(urdf, {}, feet, flatTerrain(), cfg);
+  for (int k = 0; k < 300; ++k) sim.step();  // settle
+  const Eigen::Vector3d p0 = sim.state().base_position;
+  for (int k = 0; k < 1000; ++k) sim.step();
+  return (sim.state().base_position - p0).head<2>().norm();
+}
+}  // namespace
+
+TEST(SimulatorPhysics, BoxSlipsAtFrictionAngle) {
+  const std::string urdf = writeTemp(boxUrdf(0.3, 0.2, 0.1, 2.0), ".urdf");
+  const double mu = 1.0 * 0.5;  // Bullet multiplies the two surfaces' coefficients
+  const double theta_c = std::atan(mu);
+  EXPECT_LT(slideDistance(urdf, {}, 0.9 * theta_c, 1.0, 1.0, 0.5, 0.051), 2e-3);
+  EXPECT_GT(slideDistance(urdf, {}, 1.1 * theta_c, 1.0, 1.0, 0.5, 0.051), 0.05);
+}
+
+TEST(SimulatorPhysics, SphereFeetUseTheirOwnFriction) {
+  // A box on four welded sphere feet: only the feet touch, so their coefficient (0.4 x 1.0) decides,
+  // not the box's (1.0).
+  const std::string urdf = writeTemp(boxUrdf(0.3, 0.2, 0.05, 2.0, true, 0.02), ".urdf");
+  const std::vector<std::string> feet = {"foot0", "foot1", "foot2", "foot3"};
+  const double theta_c = std::atan(0.4);
+  EXPECT_LT(slideDistance(urdf, feet, 0.9 * theta_c, 0.4, 1.0, 1.0, 0.07), 2e-3);
+  EXPECT_GT(slideDistance(urdf, feet, 1.1 * theta_c, 0.4, 1.0, 1.0, 0.07), 0.05);
+}
+
+class HexapodStanding : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    desc = hexapod_sim_test::loadDesc();
+    cfg.spawn_q = nominalStanceJointPositions(desc, 0.24, 0.23);
+    cfg.spawn_position = Eigen::Vector3d(0, 0, 0.26);
+  }
+  hexapod_description::RobotDescription desc;
+  SimConfig cfg;
+};
+
+TEST_F(HexapodStanding, StandsStillAndFeetCarryTheWeight) {
+  Simulator sim(desc, flatTerrain(), cfg);
+  ASSERT_TRUE(sim.setCommand(JointCommandData::hold(cfg.spawn_q, 300.0, 5.0)));
+  for (int k = 0; k < 1500; ++k) sim.step();
+  const Eigen::Vector3d p0 = sim.state().base_position;
+  double fz_min = 1e9, fz_max = 0;
+  for (int k = 0; k < 3000; ++k) {
+    sim.step();
+    double fz = 0;
+    for (const auto& f : sim.state().feet) fz += f.normal_force;
+    fz_min = std::min(fz_min, fz);
+    fz_max = std::max(fz_max, fz);
+  }
+  const auto& s = sim.state();
+  EXPECT_LT((s.base_position - p0).norm(), 1e-3);
+  EXPECT_NEAR(s.base_position.z(), 0.25, 0.01);  // nominal height minus the PD sag
+  const double weight = sim.totalMass() * 9.81;
+  EXPECT_NEAR(fz_min, weight, 0.02 * weight);
+  EXPECT_NEAR(fz_max, weight, 0.02 * weight);
+  for (size_t f = 0; f < s.feet.size(); ++f) {
+    EXPECT_TRUE(s.feet[f].in_contact) << f;
+    EXPECT_NEAR(s.feet[f].point.z(), 0.0, 2e-3);
+    EXPECT_GT(s.feet[f].normal.z(), 0.99);
+    EXPECT_LT(s.feet[f].slip_speed, 1e-3);
+    // contact point under the foot centre
+    const Eigen::Vector3d c = sim.linkPose(sim.footLinks()[f]).translation();
+    EXPECT_LT((s.feet[f].point - (c - Eigen::Vector3d(0, 0, desc.legs[f].foot_radius))).norm(), 3e-3);
+  }
+  // IMU at rest: specific force = -g in the body frame, no rotation
+  EXPECT_LT((s.imu.linear_acceleration - s.base_orientation.inverse() * Eigen::Vector3d(0, 0, 9.81)).norm(), 0.05);
+  EXPECT_LT(s.imu.angular_velocity.norm(), 1e-3);
+}
+
+TEST_F(HexapodStanding, ActuatorClampsToEffortAndHoldsLastCommand) {
+  cfg.spawn_position.z() = 1.0;  // in the air
+  Simulator sim(desc, flatTerrain(), cfg);
+  JointCommandData c = JointCommandData::hold(cfg.spawn_q, 1000.0, 0.0);
+  c.position[1] += 1.0;  // 1000 N m demanded of a 60 N m thigh
+  c.effort[0] = 5.0;
+  c.kp[0] = 0.0;
+  ASSERT_TRUE(sim.setCommand(c));
+  for (int k = 0; k < 5; ++k) sim.step();
+  EXPECT_DOUBLE_EQ(sim.state().tau[1], sim.jointEffort()[1]);
+  EXPECT_NEAR(sim.state().tau[0], 5.0 - c.kd[0] * sim.state().qd[0], 1e-2);
+  // no contact in the air
+  for (const auto& f : sim.state().feet) EXPECT_FALSE(f.in_contact);
+}
+
+TEST_F(HexapodStanding, BadCommandsAreRejectedAndCounted) {
+  Simulator sim(desc, flatTerrain(), cfg);
+  const JointCommandData good = JointCommandData::hold(cfg.spawn_q, 100.0, 2.0);
+  ASSERT_TRUE(sim.setCommand(good));
+  JointCommandData nan = good;
+  nan.position[4] = std::nan("");
+  std::string why;
+  EXPECT_FALSE(sim.setCommand(nan, &why));
+  EXPECT_NE(why.find("non-finite"), std::string::npos);
+  JointCommandData big = good;
+  big.kp[2] = 1e7;
+  EXPECT_FALSE(sim.setCommand(big, &why));
+  EXPECT_NE(why.find("kp"), std::string::npos);
+  JointCommandData shortc = good;
+  shortc.kd.resize(3);
+  EXPECT_FALSE(sim.setCommand(shortc));
+  JointCommandData neg = good;
+  neg.kd[0] = -1;
+  EXPECT_FALSE(sim.setCommand(neg));
+  EXPECT_EQ(sim.rejectedCommands(), 4u);
+  EXPECT_EQ(sim.currentCommand().kp, good.kp);  // the last good command stays in force
+  EXPECT_THROW(sim.resetRobot(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Constant(18, std::nan(""))), SimError);
+  EXPECT_THROW(sim.resetRobot(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(5)), SimError);
+}
+
+TEST_F(HexapodStanding, ExplodingStateStopsWithAnError) {
+  // A numerical blow-up injected through the one input the core does not validate.
+  cfg.gravity = Eigen::Vector3d(0, 0, std::nan(""));
+  Simulator sim(desc, flatTerrain(-100.0), cfg);
+  bool thrown = false;
+  for (int k = 0; k < 100 && !thrown; ++k) {
+    try {
+      sim.step();
+    } catch (const SimError& e) {
+      thrown = true;
+      EXPECT_NE(std::string(e.what()).find("tick"), std::string::npos);
+    }
+  }
+  EXPECT_TRUE(thrown);
+  EXPECT_TRUE(sim.failed());
+  EXPECT_THROW(sim.step(), SimError);  // refuses to continue
+}
+
+TEST_F(HexapodStanding, StandsOnStripsToo) {
+  cfg.spawn_position = Eigen::Vector3d(0, 0, 0.26);
+  Simulator sim(desc, loadTerrainFile(hexapod_sim_test::terrainPath("strips")), cfg);
+  ASSERT_TRUE(sim.setCommand(JointCommandData::hold(cfg.spawn_q, 300.0, 5.0)));
+  for (int k = 0; k < 1500; ++k) sim.step();
+  const Eigen::Vector3d p0 = sim.state().base_position;
+  for (int k = 0; k < 2000; ++k) sim.step();
+  EXPECT_LT((sim.state().base_position - p0).norm(), 1e-3);
+}
+
+TEST(NominalStance, PutsFeetWhereAsked) {
+  const auto desc = hexapod_sim_test::loadDesc();
+  const Eigen::VectorXd q = nominalStanceJointPositions(desc, 0.24, 0.23);
+  for (const auto& leg : desc.legs) {
+    const Eigen::Vector3d p = footFk(leg, Eigen::Isometry3d::Identity(), q.segment<3>(3 * leg.index));
+    const Eigen::Vector3d d = p - leg.hip_position;
+    EXPECT_NEAR(d.head<2>().norm(), 0.24, 1e-9);
+    EXPECT_NEAR(d.z(), -0.23, 1e-9);
+  }
+  EXPECT_THROW(nominalStanceJointPositions(desc, 2.0, 0.23), SimError);
+}
