@@ -52,6 +52,9 @@ add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${c
 # ---------------------------------------------------------------- benchmark
 add_executable(${PROJECT_NAME}_bench bench/planner_bench.cpp)
 target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core)
+# Runs from install/lib/<pkg>/ without a sourced environment (make bench).
+set_target_properties(${PROJECT_NAME}_bench PROPERTIES
+  INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_LIB_DESTINATION}" INSTALL_RPATH_USE_LINK_PATH TRUE)
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -117,9 +117,10 @@ int main(int argc, char** argv) {
     local.config.solver = t;
     local.config.seed_step = 0.0;  // purely local from h_pre
     methods.push_back(local);
-    Method seeded{toString(t) + "_seeded", defaults, {}, {}, {}};
+    Method seeded{toString(t) + "_seeded", defaults, {}, {}, {}};  // + the default lattice seed
     seeded.config.solver = t;
-    seeded.config.seed_step = -1.0;  // + lattice seed at map resolution
+    if (seeded.config.seed_step == 0.0) seeded.config.seed_step = 0.04;
+    if (std::getenv("BENCH_SEED")) seeded.config.seed_step = std::atof(std::getenv("BENCH_SEED"));  // + lattice seed
     methods.push_back(seeded);
   }
   Method grid_map{"grid.map_resolution", defaults, {}, {}, {}};

@@ -13,7 +13,7 @@ beta: 5.0                 # weight of D: stay near the preplanned footholds [1/m
 gamma: 2.0                # weight of Q: adjust the group in the same direction [1/m] [0, 1e4]
 max_adjustment: 0.06      # Delta h_lim per axis [m] (0, 0.5]; a request's max_adjustment > 0 overrides it
 solver: lbfgs             # lbfgs | slsqp | mma | ccsaq | lm | grid
-seed_step: -1.0           # lattice seed for the continuous solvers [m]: < 0 map resolution, 0 off
+seed_step: 0.04           # lattice seed for the continuous solvers [m]: < 0 map resolution, 0 off
 max_iterations: 200       # objective evaluations (NLopt) or iterations (LM) [1, 100000]
 max_time: 0.005           # [s] per solve (0, 10]; on the limit the best point found is used
 grid_step: 0.0            # lattice step of the "grid" solver [m]; <= 0: map resolution

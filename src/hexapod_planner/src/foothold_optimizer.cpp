@@ -201,7 +201,11 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
       if (seed_solver_ && (outcome.status == FootholdStatus::kOk || outcome.status == FootholdStatus::kMaxIterations)) {
         const double f_local = problem.value(h);
         Eigen::VectorXd seed = h_pre;
-        const SolverOutcome seeded = seed_solver_->solve(problem, seed_config_, seed);
+        // The lattice never gets coarser than the box: at least {-lim, 0, +lim} per axis.
+        const double step = seed_config_.grid_step > 0.0 ? seed_config_.grid_step : costmap.geometry().resolution;
+        FootholdOptimizerConfig seed_config = seed_config_;
+        seed_config.grid_step = std::min(step, lim);
+        const SolverOutcome seeded = seed_solver_->solve(problem, seed_config, seed);
         outcome.iterations += seeded.iterations;
         if (seeded.status == FootholdStatus::kOk && problem.value(seed) < f_local) {
           // The lattice found a better basin: polish from its best point, keep whichever is better.

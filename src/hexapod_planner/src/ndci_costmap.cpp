@@ -131,4 +131,68 @@ double NdciCostmap::evaluate(double x, double y, double* gx, double* gy) const {
   return j_value;
 }
 
+void NdciCostmap::evaluateLattice(const Eigen::Vector2d& start, double step, int nx, int ny, double* out) const {
+  if (nx <= 0 || ny <= 0) return;
+  const double r = geometry_.resolution;
+  const double u0 = (start.x() - geometry_.origin.x()) / r - 0.5 + pad_;
+  const double v0 = (start.y() - geometry_.origin.y()) / r - 0.5 + pad_;
+  const double du = step / r;
+  // Whole lattice inside the padded array? Otherwise evaluate pointwise (exact, slower; rare).
+  const double u_last = u0 + (nx - 1) * du;
+  const double v_last = v0 + (ny - 1) * du;
+  if (!(std::floor(u0 - sx_) + 1 >= 0 && std::floor(v0 - sy_) + 1 >= 0 && std::ceil(u_last + sx_) - 1 < padded_rows_ &&
+        std::ceil(v_last + sy_) - 1 < padded_cols_) || !std::isfinite(u0 + v0 + du)) {
+    for (int a = 0; a < nx; ++a)
+      for (int b = 0; b < ny; ++b) out[a * ny + b] = evaluate(start.x() + a * step, start.y() + b * step, nullptr, nullptr);
+    return;
+  }
+  // Per-axis kernel factors, normalised by their sums (S = Sx * Sy factorises).
+  auto factors = [](double u, double s, double cd, double sd, int* first, int* count, double* w) {
+    const int i_min = static_cast<int>(std::floor(u - s)) + 1;
+    const int i_max = static_cast<int>(std::ceil(u + s)) - 1;
+    const double a0 = (M_PI / (2.0 * s)) * (u - i_min);
+    double c = std::cos(a0), sn = std::sin(a0), sum = 0.0;
+    const int n = i_max - i_min + 1;
+    for (int k = 0; k < n; ++k) {
+      w[k] = c * c;
+      sum += w[k];
+      const double c_next = c * cd + sn * sd;
+      sn = sn * cd - c * sd;
+      c = c_next;
+    }
+    for (int k = 0; k < n; ++k) w[k] /= sum;
+    *first = i_min;
+    *count = n;
+  };
+  std::vector<int> y_first(ny), y_count(ny);
+  std::vector<double> wy(static_cast<std::size_t>(ny) * kMaxSupport);
+  int col_lo = padded_cols_, col_hi = -1;
+  for (int b = 0; b < ny; ++b) {
+    factors(v0 + b * du, sy_, cdy_, sdy_, &y_first[b], &y_count[b], &wy[static_cast<std::size_t>(b) * kMaxSupport]);
+    col_lo = std::min(col_lo, y_first[b]);
+    col_hi = std::max(col_hi, y_first[b] + y_count[b] - 1);
+  }
+  const int width = col_hi - col_lo + 1;
+  std::vector<double> row(width);
+  double wx[kMaxSupport];
+  for (int a = 0; a < nx; ++a) {
+    int x_first = 0, x_count = 0;
+    factors(u0 + a * du, sx_, cdx_, sdx_, &x_first, &x_count, wx);
+    // First pass along x: row[c] = sum_k wx_k v(i_k, c) for every needed column.
+    std::fill(row.begin(), row.end(), 0.0);
+    for (int k = 0; k < x_count; ++k) {
+      const double* values = &values_[static_cast<std::size_t>(x_first + k) * padded_cols_ + col_lo];
+      for (int c = 0; c < width; ++c) row[c] += wx[k] * values[c];
+    }
+    // Second pass along y.
+    for (int b = 0; b < ny; ++b) {
+      const double* w = &wy[static_cast<std::size_t>(b) * kMaxSupport];
+      const double* rv = &row[y_first[b] - col_lo];
+      double sum = 0.0;
+      for (int l = 0; l < y_count[b]; ++l) sum += w[l] * rv[l];
+      out[a * ny + b] = sum;
+    }
+  }
+}
+
 }  // namespace hexapod_planner

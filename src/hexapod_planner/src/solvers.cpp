@@ -219,12 +219,14 @@ SolverOutcome GridSolver::solve(const FootholdProblem& problem, const FootholdOp
   cost_.resize(feet);
   for (int i = 0; i < feet; ++i) {
     cost_[i].resize(static_cast<std::size_t>(side) * side);
+    const Eigen::Vector2d start(problem.hPre()[2 * i] - kk * step, problem.hPre()[2 * i + 1] - kk * step);
+    problem.costmap().evaluateLattice(start, step, side, side, cost_[i].data());  // J on the lattice
     for (int p = 0; p < side; ++p) {
       const double dx = (p - kk) * step;
       for (int q = 0; q < side; ++q) {
         const double dy = (q - kk) * step;
-        const double j = problem.costmap().evaluate(problem.hPre()[2 * i] + dx, problem.hPre()[2 * i + 1] + dy, nullptr, nullptr);
-        cost_[i][p * side + q] = alpha * j + a * (dx * dx + dy * dy);
+        double& c = cost_[i][p * side + q];
+        c = alpha * c + a * (dx * dx + dy * dy);
       }
     }
   }

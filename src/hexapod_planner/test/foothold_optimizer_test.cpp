@@ -319,6 +319,8 @@ TEST(FootholdOptimizer, ThreeFeetOnACoarseBoxAgreeWithExhaustiveSearch) {
   const test::StripsMap m = test::stripsMap();
   const NdciCostmap map(m.edge, NdciConfig());
   std::mt19937 rng(44);
+  // Solvers in their default configuration (local solver + the lattice seed, capped at the box: here
+  // {-2, 0, 2} cm). Without the seed, LM from h_pre ended in another basin 13 % worse on one problem.
   const double lim = 0.02, step = 0.005;  // 9 x 9 offsets per foot: 81^3 = 531441 combinations
   int tested = 0;
   while (tested < 12) {

@@ -231,6 +231,32 @@ TEST(NdciCostmap, ContinuousAcrossCellAndSupportBoundaries) {
   }
 }
 
+TEST(NdciCostmap, LatticeEvaluationEqualsPointwise) {
+  const GridLayer layer = randomEdgeLayer(smallGeometry(), 12);
+  const GridGeometry& g = layer.geometry();
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> ux(g.origin.x() - 0.3, g.origin.x() + g.rows * g.resolution + 0.1);
+  std::uniform_real_distribution<double> uy(g.origin.y() - 0.3, g.origin.y() + g.cols * g.resolution + 0.1);
+  for (double sigma : {1.0, 2.0, 2.5}) {
+    NdciConfig cfg;
+    cfg.sigma_x_cells = sigma;
+    cfg.sigma_y_cells = sigma + 0.3;
+    const NdciCostmap map(layer, cfg);
+    for (double step : {0.001, 0.005, 0.01, 0.02, 0.03}) {
+      for (int k = 0; k < 20; ++k) {  // includes lattices reaching far outside the map (pointwise path)
+        const Eigen::Vector2d start(ux(rng), uy(rng));
+        const int nx = 1 + int(rng() % 13), ny = 1 + int(rng() % 13);
+        std::vector<double> out(nx * ny);
+        map.evaluateLattice(start, step, nx, ny, out.data());
+        for (int a = 0; a < nx; ++a)
+          for (int b = 0; b < ny; ++b)
+            ASSERT_NEAR(out[a * ny + b], map.evaluate(start + Eigen::Vector2d(a * step, b * step)), 1e-14)
+                << "sigma " << sigma << " step " << step;
+      }
+    }
+  }
+}
+
 TEST(NdciCostmap, UnknownCellsAreNotSafe) {
   GridGeometry g = smallGeometry();
   GridLayer layer(g, 0.0f);

@@ -73,8 +73,10 @@ struct FootholdOptimizerConfig {
   /// Globalisation of the continuous solvers: also search the box on a lattice of this step [m] (exact,
   /// separable, see the "grid" solver) and, if its best point beats the local optimum found from h_pre,
   /// polish from there too. Catches the other side of an edge, which a local solver started at h_pre
-  /// cannot see. 0 disables; < 0: the map resolution. Allowed (-inf, 0.1] m. Default -1 (map resolution).
-  double seed_step = -1.0;
+  /// cannot see. The step is capped at dh_lim (>= 3 x 3 points per foot). 0 disables; < 0: the map resolution. Allowed (-inf, 0.1] m. Default 0.04 m (two 2 cm
+  /// cells, a 3 x 3 lattice per foot at dh_lim = 0.06 m): in the benchmark it cut LBFGS's mean gap from
+  /// 4 % to 1.8 % for ~2 us median (docs/planner.md); the map resolution (7 x 7) gains a little more for 2x the time.
+  double seed_step = 0.04;
 
   /// Throws std::invalid_argument naming the parameter, its value and the allowed range.
   void validate() const;

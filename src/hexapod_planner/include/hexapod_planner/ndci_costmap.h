@@ -69,6 +69,16 @@ class NdciCostmap {
   /// Same as evaluate(p, gradient) on raw coordinates; @p gx and @p gy may be null (both or neither).
   double evaluate(double x, double y, double* gx, double* gy) const;
 
+  /**
+   * @brief J on a regular lattice: out[a * ny + b] = J(start + (a, b) * step), a < nx, b < ny.
+   *
+   * Same values as evaluate() (up to summation order, ~1e-16), but exploits that the kernel is a product
+   * of per-axis factors: the x factors are computed once per lattice row, the y factors once per lattice
+   * column, and the weighted sum is done as two 1-D passes. ~20x cheaper than nx*ny evaluate() calls.
+   * @param start first lattice point [m]; @param step lattice spacing [m] > 0
+   */
+  void evaluateLattice(const Eigen::Vector2d& start, double step, int nx, int ny, double* out) const;
+
   const GridGeometry& geometry() const { return geometry_; }
   const NdciConfig& config() const { return config_; }
   /// The edge value used for cell (i, j) (unknown_cost for NaN or outside the map) [m].
