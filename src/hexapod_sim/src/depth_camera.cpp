@@ -18,6 +18,42 @@ PinholeIntrinsics PinholeIntrinsics::fromConfig(const CameraConfig& c) {
   return k;
 }
 
+FastRng::FastRng(uint64_t seed) {
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull;
+  for (auto& w : s_) {  // splitmix64 seeding
+    z += 0x9e3779b97f4a7c15ull;
+    uint64_t x = z;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    w = x ^ (x >> 31);
+  }
+}
+
+double FastRng::uniform() {
+  const uint64_t result = s_[0] + s_[3];
+  const uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = (s_[3] << 45) | (s_[3] >> 19);
+  return static_cast<double>(result >> 11) * 0x1.0p-53;
+}
+
+double FastRng::normal() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  double u1 = uniform();
+  while (u1 <= 0.0) u1 = uniform();
+  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * M_PI * uniform();
+  spare_ = r * std::sin(a);
+  has_spare_ = true;
+  return r * std::cos(a);
+}
+
 namespace {
 
 RTCScene triangleScene(RTCDevice dev, const detail::TriangleMesh& m) {
@@ -182,43 +218,58 @@ DepthFrame DepthCamera::render(const Simulator& sim) {
   }
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   const bool noisy = c.noise_sigma0 > 0 || c.noise_sigma_quadratic > 0;
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u) {
-      // direction with unit optical z, so the ray parameter is the depth z
-      const Eigen::Vector3d d_cam((u + 0.5 - k.cx) / k.fx, (v + 0.5 - k.cy) / k.fy, 1.0);
-      const Eigen::Vector3d d = R * d_cam;
-      double z = std::numeric_limits<double>::quiet_NaN();
-      if (embree) {
-        RTCRayHit rh;
-        rh.ray.org_x = static_cast<float>(o.x());
-        rh.ray.org_y = static_cast<float>(o.y());
-        rh.ray.org_z = static_cast<float>(o.z());
-        rh.ray.dir_x = static_cast<float>(d.x());
-        rh.ray.dir_y = static_cast<float>(d.y());
-        rh.ray.dir_z = static_cast<float>(d.z());
-        rh.ray.tnear = static_cast<float>(c.min_range);
-        rh.ray.tfar = static_cast<float>(c.max_range);
-        rh.ray.mask = 0xffffffffu;
-        rh.ray.flags = 0;
-        rh.ray.time = 0.0f;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(impl_->top, &ctx, &rh);
-        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) z = rh.ray.tfar;
-      } else {
-        const double fr = sim.rayTest(o + c.min_range * d, o + c.max_range * d, nullptr, c.see_robot);
-        if (fr <= 1.0) z = c.min_range + fr * (c.max_range - c.min_range);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> row(c.width, nan);
+  for (int v = 0; v < c.height; ++v) {
+    const double yc = (v + 0.5 - k.cy) / k.fy;
+    // 1. cast the row: Embree in packets of 16 coherent rays, or one Bullet ray test per pixel
+    if (embree) {
+      for (int u0 = 0; u0 < c.width; u0 += 16) {
+        alignas(64) RTCRayHit16 rh;
+        alignas(64) int valid[16];
+        for (int i = 0; i < 16; ++i) {
+          const int u = u0 + i;
+          valid[i] = u < c.width ? -1 : 0;
+          const Eigen::Vector3d d = R * Eigen::Vector3d((std::min(u, c.width - 1) + 0.5 - k.cx) / k.fx, yc, 1.0);
+          rh.ray.org_x[i] = static_cast<float>(o.x());
+          rh.ray.org_y[i] = static_cast<float>(o.y());
+          rh.ray.org_z[i] = static_cast<float>(o.z());
+          rh.ray.dir_x[i] = static_cast<float>(d.x());
+          rh.ray.dir_y[i] = static_cast<float>(d.y());
+          rh.ray.dir_z[i] = static_cast<float>(d.z());
+          rh.ray.tnear[i] = static_cast<float>(c.min_range);
+          rh.ray.tfar[i] = static_cast<float>(c.max_range);
+          rh.ray.mask[i] = 0xffffffffu;
+          rh.ray.flags[i] = 0;
+          rh.ray.time[i] = 0.0f;
+          rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, impl_->top, &ctx, &rh);
+        for (int i = 0; i < 16 && u0 + i < c.width; ++i)
+          row[u0 + i] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar[i] : nan;
       }
-      if (!std::isfinite(z)) continue;
-      if (c.dropout_probability > 0 && uni(rng_) < c.dropout_probability) continue;
-      if (noisy) z += (c.noise_sigma0 + c.noise_sigma_quadratic * z * z) * gauss(rng_);
+    } else {
+      for (int u = 0; u < c.width; ++u) {
+        const Eigen::Vector3d d = R * Eigen::Vector3d((u + 0.5 - k.cx) / k.fx, yc, 1.0);
+        const double fr = sim.rayTest(o + c.min_range * d, o + c.max_range * d, nullptr, c.see_robot);
+        row[u] = fr <= 1.0 ? static_cast<float>(c.min_range + fr * (c.max_range - c.min_range)) : nan;
+      }
+    }
+    // 2. sensor model: dropouts, then Gaussian depth noise sigma(z) = sigma0 + sigma2 z^2
+    for (int u = 0; u < c.width; ++u) {
+      double z = row[u];
+      if (std::isnan(z)) continue;
+      if (c.dropout_probability > 0 && rng_.uniform() < c.dropout_probability) continue;
+      if (noisy) z += (c.noise_sigma0 + c.noise_sigma_quadratic * z * z) * rng_.normal();
       if (z < c.min_range || z > c.max_range) continue;
       f.depth[static_cast<size_t>(v) * c.width + u] = static_cast<float>(z);
-      f.points.emplace_back((z * d_cam).cast<float>());
+      f.points.emplace_back(static_cast<float>(z * (u + 0.5 - k.cx) / k.fx), static_cast<float>(z * yc),
+                            static_cast<float>(z));
     }
+  }
   return f;
 }
 

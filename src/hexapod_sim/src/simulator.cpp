@@ -302,6 +302,7 @@ void Simulator::Impl::build(const std::vector<std::string>& actuated, const std:
   world->setGravity(bt(cfg.gravity));
   auto& si = world->getSolverInfo();
   si.m_numIterations = cfg.solver_iterations;
+  si.m_leastSquaresResidualThreshold = cfg.solver_residual_threshold;  // stop iterating once converged
   si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;  // one direction lets a pushed robot slide away
   gContactAddedCallback = contactAdded;
 

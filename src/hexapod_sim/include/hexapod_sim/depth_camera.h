@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -44,6 +43,19 @@ struct PinholeIntrinsics {
   static PinholeIntrinsics fromConfig(const CameraConfig& c);
 };
 
+/// Small fast RNG for the per-pixel noise (xoshiro256+, Box-Muller pairs): std::normal_distribution
+/// cost 3 ms per 320x240 frame.
+class FastRng {
+ public:
+  explicit FastRng(uint64_t seed);
+  double uniform();  ///< [0, 1)
+  double normal();   ///< standard normal
+ private:
+  uint64_t s_[4];
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
 class DepthCamera {
  public:
   explicit DepthCamera(const CameraConfig& config);
@@ -56,7 +68,7 @@ class DepthCamera {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   CameraConfig config_;
-  std::mt19937_64 rng_;
+  FastRng rng_;
 };
 
 }  // namespace hexapod_sim

@@ -46,7 +46,8 @@ struct SimConfig {
   double linear_damping = 0.0;      ///< btMultiBody base damping (Bullet's default 0.04 is removed)
   double angular_damping = 0.0;
   bool use_urdf_joint_damping = true;  ///< add tau = -damping * qd from the URDF <dynamics> tag
-  int solver_iterations = 50;
+  int solver_iterations = 50;       ///< maximum sequential-impulse iterations per Bullet step
+  double solver_residual_threshold = 1e-10;  ///< stop iterating below this squared residual
   bool fixed_base = false;          ///< weld the root link to the world (tests, e.g. a pendulum)
 
   /// Spawn pose of the root link (base_link) in odom. If spawn_above_terrain, position.z is the
