@@ -8,7 +8,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_description)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_description
+  roscpp roslib nodelet pluginlib sensor_msgs nav_msgs visualization_msgs)
 # Only the message headers of hexapod_planner / hexapod_perception are used (by the nodelet). Finding them as
 # catkin components would also import their libraries, which the controller does not link; look up the
 # generated headers instead (package.xml still orders the builds).
@@ -33,7 +34,8 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_description
+  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_description roscpp nodelet sensor_msgs nav_msgs
+    visualization_msgs
   DEPENDS EIGEN3)
 
 # ---- ROS-free core --------------------------------------------------------------------------------
@@ -48,13 +50,24 @@ add_library(${PROJECT_NAME}_core
   src/joint_command.cpp
   src/controller.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${catkin_LIBRARIES} PRIVATE eiquadprog::eiquadprog NLopt::nlopt)
-# catkin_LIBRARIES carries roscpp etc. from the message packages; the core uses only hexapod_description_core.
+# The core needs only hexapod_description_core of the catkin libraries (no roscpp).
+find_library(HEXAPOD_DESCRIPTION_CORE_LIBRARY hexapod_description_core)
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${HEXAPOD_DESCRIPTION_CORE_LIBRARY}
+  PRIVATE eiquadprog::eiquadprog NLopt::nlopt)
 
-install(TARGETS ${PROJECT_NAME}_core
+# ---- ROS layer: the nodelet --------------------------------------------------------------------------
+add_library(${PROJECT_NAME}_nodelet src/nodelets/tripod_controller_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS}
+  ${HEXAPOD_PLANNER_MSG_INCLUDE_DIR} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---- closed loop without ROS: needs the simulator core (build/test-time only) ----------------------
 # The controller library does not depend on the simulator; only the harness, its tool, the closed-loop
@@ -80,6 +93,16 @@ else()
     "library: ${HEXAPOD_SIM_CORE_LIBRARY}, terrains: ${HEXAPOD_SIM_TERRAIN_DIR}): closed-loop harness, "
     "its test and tool are not built")
 endif()
+
+# ---- benchmark ----------------------------------------------------------------------------------------
+add_executable(hexapod_control_bench bench/control_bench.cpp)
+target_link_libraries(hexapod_control_bench ${PROJECT_NAME}_core)
+target_compile_definitions(hexapod_control_bench PRIVATE HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
+if(HEXAPOD_HAVE_SIM)
+  target_link_libraries(hexapod_control_bench ${PROJECT_NAME}_harness)
+  target_compile_definitions(hexapod_control_bench PRIVATE HEXAPOD_HAVE_SIM)
+endif()
+install(TARGETS hexapod_control_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

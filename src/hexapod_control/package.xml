@@ -15,6 +15,20 @@
   <depend>hexapod_description</depend>
   <depend>hexapod_planner</depend>
   <depend>hexapod_perception</depend>
+  <depend>roscpp</depend>
+  <depend>roslib</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>eigen</depend>
+  <depend>nlopt</depend>
+  <!-- eiquadprog (LGPL-3, dynamically linked) comes as a PyPI C++ wheel: src/launch_configs/setup/pip-packages.txt -->
+  <test_depend>hexapod_sim</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -1,0 +1,131 @@
+// hexapod_control_bench: control tick and CBC QP solve times; closed-loop real-time factor when the
+// simulator core is available. Prints `BENCH <name> key=value ...` lines (make bench collects them).
+#include "hexapod_control/balance_controller.h"
+#include "hexapod_control/controller.h"
+#ifdef HEXAPOD_HAVE_SIM
+#include "../tools/closed_loop_harness.h"
+#endif
+
+#include <hexapod_description/robot_description.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+using namespace hexapod_control;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+struct Stats {
+  double median, p99;
+};
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v[std::min(v.size() - 1, static_cast<size_t>(0.99 * v.size()))]};
+}
+
+std::vector<Eigen::Vector3d> tripodFeet(const hexapod_description::RobotDescription& robot, const std::vector<int>& legs,
+                                        double depth) {
+  std::vector<Eigen::Vector3d> r;
+  for (int i : legs) {
+    const auto& leg = robot.legs[i];
+    const double yaw = std::atan2(leg.joints[0].origin.linear()(1, 0), leg.joints[0].origin.linear()(0, 0));
+    r.push_back(leg.hip_position + 0.24 * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0) - Eigen::Vector3d(0, 0, depth));
+  }
+  return r;
+}
+}  // namespace
+
+int main() {
+  const std::string dir = HEXAPOD_DESCRIPTION_DIR;
+  const auto robot = hexapod_description::loadRobotDescription(dir + "/urdf/hexapod.urdf", dir + "/config/robot.yaml");
+
+  // ---- CBC QP per solver: random tripod problems (feasible and constrained demands) ----
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  CentroidalBalanceController::Config cc;
+  CentroidalBalanceController cbc(cc, robot.total_mass, robot.base_inertia);
+  std::vector<QpProblem> problems;
+  for (int k = 0; k < 20000; ++k) {
+    BodyState d, e;
+    e.position = Eigen::Vector3d(0.03 * n01(rng), 0.03 * n01(rng), 0.03 * n01(rng));
+    e.velocity = Eigen::Vector3d(0.2 * n01(rng), 0.2 * n01(rng), 0.1 * n01(rng));
+    e.rotation = Eigen::AngleAxisd(0.05 * n01(rng), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                 Eigen::AngleAxisd(0.05 * n01(rng), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    e.angular_velocity = Eigen::Vector3d(0.3 * n01(rng), 0.3 * n01(rng), 0.3 * n01(rng));
+    problems.push_back(cbc.buildQp(cbc.desiredWrench(d, e),
+                                   tripodFeet(robot, k % 2 ? robot.tripod_groups[1] : robot.tripod_groups[0], 0.23)));
+  }
+  for (const std::string name : {"eiquadprog", "nlopt_slsqp"}) {
+    auto solver = makeQpSolver(name);
+    const size_t n = name == "eiquadprog" ? problems.size() : 2000;
+    std::vector<double> us;
+    int active = 0, failed = 0;
+    Eigen::VectorXd x;
+    for (size_t k = 0; k < n; ++k) {
+      x = Eigen::VectorXd::Constant(9, 0.0);
+      for (int i = 0; i < 3; ++i) x[3 * i + 2] = robot.total_mass * 9.81 / 3;  // same start for SLSQP
+      const auto t0 = Clock::now();
+      const bool ok = solver->solve(problems[k], x);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      failed += !ok;
+      if (ok && (problems[k].C * x + problems[k].c0).minCoeff() < 1e-6) ++active;
+    }
+    const Stats s = stats(us);
+    std::printf("BENCH control.qp.%s median_us=%.2f p99_us=%.2f solves=%zu active_fraction=%.2f failures=%d\n",
+                name.c_str(), s.median, s.p99, n, static_cast<double>(active) / n, failed);
+  }
+
+  // ---- control tick, kinematic replay: the controller walks against a consistent nominal state ----
+  {
+    Controller::Config cfg;
+    cfg.stand_up_duration = 0.0;
+    Controller c(robot, cfg);
+    RobotState s;
+    s.position = Eigen::Vector3d(0, 0, cfg.body.body_height);
+    s.q.setZero(robot.numJoints());
+    s.qd.setZero(robot.numJoints());
+    s.contacts.resize(robot.numLegs());
+    for (int i = 0; i < robot.numLegs(); ++i) {
+      Eigen::Vector3d q;
+      c.kinematics(i).inverse(c.nominalFoot(i) - robot.legs[i].hip_position, q);
+      s.q.segment<3>(3 * i) = q;
+      s.contacts[i].in_contact = true;
+      s.contacts[i].normal_force = 40.0;
+    }
+    VelocityCommand v;
+    v.vx = 0.2;
+    std::vector<double> us;
+    double t = 0.0;
+    for (int k = 0; k < 30000; ++k) {
+      // contacts follow the schedule so that the gait keeps cycling (swing legs lose contact)
+      for (int i = 0; i < robot.numLegs(); ++i)
+        s.contacts[i].in_contact = !(c.legs()[i].scheduled_swing && c.legs()[i].swing_phase < 0.9);
+      const auto t0 = Clock::now();
+      const JointCommandData out = c.update(s, k < 10 ? VelocityCommand() : v, t);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      s.position.x() += 0.2 * 0.001 * (k >= 10);
+      t += 0.001;
+      if (!out.effort.allFinite()) return 1;
+    }
+    const Stats st = stats(us);
+    std::printf("BENCH control.tick median_us=%.2f p99_us=%.2f ticks=%zu steps=%u qp_failures=%u\n", st.median, st.p99,
+                us.size(), c.currentStep(), c.qpFailures());
+  }
+
+#ifdef HEXAPOD_HAVE_SIM
+  // ---- closed loop in-process (Bullet + controller), walking 0.2 m/s on flat ----
+  {
+    harness::Scenario s;
+    s.command.vx = 0.2;
+    s.duration = 10.0;
+    const auto r = harness::run(robot, s);
+    std::printf("BENCH control.closed_loop rtf=%.2f sim_time_s=%.1f tick_median_us=%.2f tick_p99_us=%.2f fell=%d "
+                "slips=%d mean_speed=%.4f\n",
+                r.rtf, r.sim_time, r.tick_us_median, r.tick_us_p99, r.fell, r.walk.slips, r.mean_speed);
+  }
+#endif
+  return 0;
+}

@@ -1,0 +1,69 @@
+# hexapod_control/TripodControllerNodelet parameters (private namespace). Defaults = the gains of the
+# issue's Bullet spike (docs/control.md). Every value is validated at start-up (ros/params.h).
+urdf_path: ""               # empty: /robot_description, else this file
+robot_yaml: ""              # empty: $(find hexapod_description)/config/robot.yaml (set by the launch file)
+
+gait:
+  swing_duration: 0.3       # T_sw [s]
+  stance_duration: 0.3      # T_st [s]
+  lift_off_phase: [0.0, 0.5, 0.0, 0.5, 0.0, 0.5]   # tripod A {0,2,4} at 0, B {1,3,5} at 0.5
+  wait_for_touchdown: true  # next tripod lifts only after the landing one touched down...
+  max_touchdown_wait: 0.3   # ... waiting at most this [s]
+swing:
+  step_height: 0.15         # h_z [m] (strips are 0.12 m)
+  search_speed: 1.5         # downward search after the swing [m/s]
+  max_search_depth: 0.3     # [m]
+  impedance_kp: [300.0, 300.0, 300.0]   # Eq. 15 {L}K_P [N/m]
+  impedance_kd: [5.0, 5.0, 5.0]         # Eq. 15 {L}K_D [N s/m]
+cbc:
+  kp_pos: [100.0, 100.0, 400.0]
+  kd_pos: [20.0, 20.0, 40.0]
+  kp_att: [400.0, 400.0, 200.0]
+  kd_att: [40.0, 40.0, 30.0]
+  weights: [1.0, 1.0, 1.0, 10.0, 10.0, 10.0]   # diag(S)
+  delta: 0.001
+  mu: 0.6
+  fz_min: 5.0               # [N]
+  fz_max: 250.0             # [N]
+  solver: eiquadprog        # or nlopt_slsqp
+body:
+  body_height: 0.25         # [m] above the ground under the stance feet
+  max_accel: 0.5            # command ramp [m/s^2]
+  max_yaw_accel: 2.0        # [rad/s^2]
+  max_lead: 0.08            # [m]
+  max_yaw_lead: 0.2         # [rad]
+  height_time_constant: 0.3 # [s]
+joints:
+  swing_kp: 150.0
+  swing_kd: 3.0             # >= 6 saturates the knee
+  stance_kp: 20.0           # 0 falls, 50 triples the slips
+  stance_kd: 1.0
+  stand_up_kp: 150.0
+  stand_up_kd: 3.0
+  damping_kd: 3.0
+  torque_limit: 40.0        # [N m]
+controller:
+  nominal_reach: 0.24       # [m] foot from the hip yaw axis
+  stand_up_duration: 2.0    # [s]
+  contact_min_normal_z: 0.5
+  contact_min_force: 1.0    # [N]
+  contact_debounce: 0.02    # [s]
+  early_touchdown_phase: 0.5
+  dls_lambda: 0.02          # [m]
+  max_vx: 0.3               # [m/s]
+  max_vy: 0.2               # [m/s]
+  max_yaw_rate: 1.0         # [rad/s]
+  stop_delay: 0.2           # [s]
+  max_step: 0.2             # Eq. 3 step clamp [m]
+  fit_stance_plane_tilt: false
+node:
+  stale_timeout: 0.1        # [s] sim time: IMU / odometry older than this -> damping stance
+  joint_state_timeout: 0.5  # [s] wall time without /joint_states while running -> damping command
+  wait_for_imu: true        # lockstep: a tick runs when joint states, contacts and the IMU of that stamp arrived
+  odom_period_ticks: 5      # /ground_truth/odom comes every N ticks (sim default 200 Hz); 0: never wait
+  plan_deadline: 0.15       # [s] after the lift-off: later plans are ignored (blind step)
+  max_adjustment: 0.0       # Delta h_lim sent with each request; <= 0: the planner's default
+  use_elevation_map: true   # Eq. 3 heights from /elevation_map when it covers the foothold
+  elevation_map_timeout: 1.0  # [s]
+  gait_state_rate: 100.0    # [Hz] sim time
+  marker_rate: 10.0         # [Hz] sim time; 0 disables the markers

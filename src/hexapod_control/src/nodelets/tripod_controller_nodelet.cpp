@@ -1,0 +1,450 @@
+// hexapod_control/TripodControllerNodelet: the ROS face of hexapod_control::Controller.
+//
+// Lockstep with the simulator: a control tick runs when /joint_states and /foot_contacts (and /imu/data,
+// node/wait_for_imu) of the same stamp have arrived, plus /ground_truth/odom on the ticks it is published
+// (every node/odom_period_ticks). The answer is one /joint_command whose `tick` is /foot_contacts.tick
+// (sensor_msgs/JointState has no tick field; roscpp overwrites header.seq). Between odometry messages the
+// body position is extrapolated with the odometry's velocity; attitude and rate come from the IMU.
+#include "hexapod_control/controller.h"
+#include "hexapod_control/ros/params.h"
+
+#include <hexapod_control/GaitState.h>
+#include <hexapod_description/FootContactArray.h>
+#include <hexapod_description/JointCommand.h>
+#include <hexapod_description/robot_description.h>
+#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_planner/FootholdRequest.h>
+
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+
+namespace hexapod_control {
+
+namespace {
+Eigen::Vector3d toEigen(const geometry_msgs::Vector3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
+Eigen::Vector3d toEigen(const geometry_msgs::Point& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
+Eigen::Quaterniond toEigen(const geometry_msgs::Quaternion& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
+geometry_msgs::Point toPoint(const Eigen::Vector3d& p) {
+  geometry_msgs::Point m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+geometry_msgs::Vector3 toVector(const Eigen::Vector3d& p) {
+  geometry_msgs::Vector3 m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+}  // namespace
+
+class TripodControllerNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string robot_yaml, urdf_path;
+    pnh.param<std::string>("robot_yaml", robot_yaml, "");
+    pnh.param<std::string>("urdf_path", urdf_path, "");
+    if (robot_yaml.empty()) robot_yaml = ros::package::getPath("hexapod_description") + "/config/robot.yaml";
+    std::string xml;
+    if (urdf_path.empty() && nh.getParam("/robot_description", xml)) {
+      robot_ = hexapod_description::loadRobotDescriptionFromString(xml, robot_yaml);
+    } else {
+      if (urdf_path.empty()) urdf_path = ros::package::getPath("hexapod_description") + "/urdf/hexapod.urdf";
+      robot_ = hexapod_description::loadRobotDescription(urdf_path, robot_yaml);
+    }
+    params_ = ros_layer::loadNodeParams(pnh, robot_.numLegs());  // throws naming the parameter
+    controller_ = std::make_unique<Controller>(robot_, params_.controller);
+    controller_->setFootholdRequestCallback([this](const FootholdRequestData& r) { publishRequest(r); });
+    if (params_.use_elevation_map)
+      controller_->setHeightFunction([this](double x, double y) { return mapHeight(x, y); });
+    joint_names_ = robot_.jointNames();
+    for (int i = 0; i < robot_.numLegs(); ++i) foot_index_[robot_.legs[i].foot_link] = i;
+
+    cmd_pub_ = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10);
+    gait_pub_ = nh.advertise<hexapod_control::GaitState>("/gait_state", 10);
+    request_pub_ = nh.advertise<hexapod_planner::FootholdRequest>("/foothold_request", 10);
+    marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    js_sub_ = nh.subscribe("/joint_states", 10, &TripodControllerNodelet::onJointState, this, hints);
+    fc_sub_ = nh.subscribe("/foot_contacts", 10, &TripodControllerNodelet::onContacts, this, hints);
+    imu_sub_ = nh.subscribe("/imu/data", 10, &TripodControllerNodelet::onImu, this, hints);
+    odom_sub_ = nh.subscribe("/ground_truth/odom", 10, &TripodControllerNodelet::onOdom, this, hints);
+    cmd_vel_sub_ = nh.subscribe("/cmd_vel", 10, &TripodControllerNodelet::onCmdVel, this);
+    plan_sub_ = nh.subscribe("/foothold_plan", 10, &TripodControllerNodelet::onPlan, this);
+    if (params_.use_elevation_map)
+      map_sub_ = nh.subscribe("/elevation_map", 1, &TripodControllerNodelet::onMap, this);
+    watchdog_ = nh.createWallTimer(ros::WallDuration(0.05), &TripodControllerNodelet::onWatchdog, this);
+    NODELET_INFO("TripodControllerNodelet: %d legs, T_sw %.2f s, h_z %.2f m, CBC solver %s, plan deadline %.2f s",
+                 robot_.numLegs(), params_.controller.gait.swing_duration, params_.controller.swing.step_height,
+                 params_.controller.cbc.solver.c_str(), params_.plan_deadline);
+  }
+
+ private:
+  // ---- inputs --------------------------------------------------------------------------------------
+  void onJointState(const sensor_msgs::JointState::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (index_.empty()) {
+      index_.assign(joint_names_.size(), -1);
+      for (size_t k = 0; k < joint_names_.size(); ++k)
+        for (size_t j = 0; j < m->name.size(); ++j)
+          if (m->name[j] == joint_names_[k]) index_[k] = static_cast<int>(j);
+    }
+    js_ = m;
+    last_js_wall_ = ros::WallTime::now();
+    tryTick();
+  }
+  void onContacts(const hexapod_description::FootContactArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fc_ = m;
+    tryTick();
+  }
+  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    imu_ = m;
+    tryTick();
+  }
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    odom_ = m;
+    tryTick();
+  }
+  void onCmdVel(const geometry_msgs::Twist::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    VelocityCommand c;
+    c.vx = m->linear.x;
+    c.vy = m->linear.y;
+    c.yaw_rate = m->angular.z;
+    if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.yaw_rate)) {
+      NODELET_WARN_THROTTLE(1.0, "TripodControllerNodelet: rejected non-finite /cmd_vel (%f, %f, %f); keeping zero",
+                            c.vx, c.vy, c.yaw_rate);
+      cmd_ = VelocityCommand();
+      return;
+    }
+    const auto& cc = params_.controller;
+    if (std::abs(c.vx) > cc.max_vx || std::abs(c.vy) > cc.max_vy || std::abs(c.yaw_rate) > cc.max_yaw_rate)
+      NODELET_WARN_THROTTLE(1.0, "TripodControllerNodelet: /cmd_vel (%.3f, %.3f, %.3f) clamped to the limits "
+                            "(%.2f, %.2f, %.2f)", c.vx, c.vy, c.yaw_rate, cc.max_vx, cc.max_vy, cc.max_yaw_rate);
+    c.vx = std::clamp(c.vx, -cc.max_vx, cc.max_vx);
+    c.vy = std::clamp(c.vy, -cc.max_vy, cc.max_vy);
+    c.yaw_rate = std::clamp(c.yaw_rate, -cc.max_yaw_rate, cc.max_yaw_rate);
+    cmd_ = c;
+  }
+  void onPlan(const hexapod_planner::FootholdPlan::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m->status != hexapod_planner::FootholdPlan::STATUS_OK &&
+        m->status != hexapod_planner::FootholdPlan::STATUS_MAX_ITERATIONS) {
+      ++plans_ignored_;
+      return;  // the planner fell back to the preplanned footholds: keep Eq. 3 live
+    }
+    const double age = now_ - request_stamp_;
+    if (m->step_id != request_step_ || age > params_.plan_deadline) {
+      ++plans_late_;
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: plan for step %u ignored (current step %u, %.3f s after "
+                            "lift-off, deadline %.3f s); %u late so far", m->step_id, request_step_, age,
+                            params_.plan_deadline, plans_late_);
+      return;
+    }
+    std::vector<int> legs(m->legs.begin(), m->legs.end());
+    std::vector<Eigen::Vector3d> f;
+    for (const auto& p : m->footholds) f.push_back(toEigen(p));
+    if (!controller_->applyPlan(m->step_id, legs, f)) ++plans_late_;
+  }
+  void onMap(const hexapod_perception::ElevationMap::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    map_ = m;
+  }
+  double mapHeight(double x, double y) const {  // called under mutex_ (from update())
+    if (!map_ || now_ - map_->header.stamp.toSec() > params_.elevation_map_timeout || map_->resolution <= 0)
+      return std::numeric_limits<double>::quiet_NaN();
+    const long i = static_cast<long>(std::floor((x - map_->origin.x) / map_->resolution));
+    const long j = static_cast<long>(std::floor((y - map_->origin.y) / map_->resolution));
+    if (i < 0 || j < 0 || i >= static_cast<long>(map_->rows) || j >= static_cast<long>(map_->cols))
+      return std::numeric_limits<double>::quiet_NaN();
+    const size_t k = static_cast<size_t>(i) * map_->cols + static_cast<size_t>(j);
+    return k < map_->elevation.size() ? static_cast<double>(map_->elevation[k]) : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // ---- the lockstep tick ---------------------------------------------------------------------------
+  void tryTick() {
+    if (!js_ || !fc_) return;
+    const ros::Time stamp = js_->header.stamp;
+    if (fc_->header.stamp != stamp || (have_tick_ && fc_->tick <= last_tick_)) return;
+    if (params_.wait_for_imu && (!imu_ || imu_->header.stamp != stamp)) return;
+    const uint64_t tick = fc_->tick;
+    if (params_.odom_period_ticks > 0 && tick % static_cast<uint64_t>(params_.odom_period_ticks) == 0 &&
+        (!odom_ || odom_->header.stamp != stamp))
+      return;
+    have_tick_ = true;
+    last_tick_ = tick;
+    now_ = stamp.toSec();
+    runTick(stamp, tick);
+  }
+
+  void runTick(const ros::Time& stamp, uint64_t tick) {
+    const int nj = static_cast<int>(joint_names_.size());
+    RobotState s;
+    s.q.setZero(nj);
+    s.qd.setZero(nj);
+    for (int k = 0; k < nj; ++k) {
+      const int j = index_[k];
+      if (j < 0 || j >= static_cast<int>(js_->position.size())) {
+        NODELET_ERROR_THROTTLE(2.0, "TripodControllerNodelet: /joint_states lacks %s", joint_names_[k].c_str());
+        return;
+      }
+      s.q[k] = js_->position[j];
+      s.qd[k] = j < static_cast<int>(js_->velocity.size()) ? js_->velocity[j] : 0.0;
+    }
+    s.contacts.resize(robot_.numLegs());
+    for (const auto& c : fc_->contacts) {
+      const auto it = foot_index_.find(c.foot);
+      if (it == foot_index_.end()) continue;
+      auto& d = s.contacts[it->second];
+      d.in_contact = c.in_contact;
+      d.normal_force = c.normal_force;
+      d.point = toEigen(c.point);
+      d.normal = toEigen(c.normal);
+      d.slip_speed = c.slip_speed;
+    }
+    bool stale = !odom_ || now_ - odom_->header.stamp.toSec() > params_.stale_timeout;
+    if (!params_.wait_for_imu) stale = stale || !imu_ || now_ - imu_->header.stamp.toSec() > params_.stale_timeout;
+    hexapod_description::JointCommand cmd;
+    cmd.header.stamp = stamp;
+    cmd.tick = tick;
+    cmd.name = joint_names_;
+    if (!odom_ && !initialised_) {
+      // Nothing to estimate the body with yet: hold the joints where they are.
+      const auto& j = params_.controller.joints;
+      cmd.position.assign(s.q.data(), s.q.data() + nj);
+      cmd.velocity.assign(nj, 0.0);
+      cmd.effort.assign(nj, 0.0);
+      cmd.kp.assign(nj, j.stand_up_kp);
+      cmd.kd.assign(nj, j.stand_up_kd);
+      cmd_pub_.publish(cmd);
+      return;
+    }
+    if (stale && initialised_)
+      NODELET_ERROR_THROTTLE(1.0, "TripodControllerNodelet: odometry/IMU older than %.3f s (sim time): damping stance",
+                             params_.stale_timeout);
+    controller_->setDamping(stale || js_stale_);
+    if (odom_) {
+      const Eigen::Quaterniond q_odom = toEigen(odom_->pose.pose.orientation).normalized();
+      const Eigen::Vector3d v_world = q_odom * toEigen(odom_->twist.twist.linear);
+      s.position = toEigen(odom_->pose.pose.position) + v_world * (now_ - odom_->header.stamp.toSec());
+      s.linear_velocity = v_world;
+      s.orientation = q_odom;
+      s.angular_velocity = q_odom * toEigen(odom_->twist.twist.angular);
+    }
+    if (imu_ && now_ - imu_->header.stamp.toSec() <= params_.stale_timeout) {
+      s.orientation = toEigen(imu_->orientation).normalized();
+      s.angular_velocity = s.orientation * toEigen(imu_->angular_velocity);
+    }
+    initialised_ = true;
+    const JointCommandData out = controller_->update(s, cmd_, now_);
+    cmd.position.assign(out.position.data(), out.position.data() + nj);
+    cmd.velocity.assign(out.velocity.data(), out.velocity.data() + nj);
+    cmd.effort.assign(out.effort.data(), out.effort.data() + nj);
+    cmd.kp.assign(out.kp.data(), out.kp.data() + nj);
+    cmd.kd.assign(out.kd.data(), out.kd.data() + nj);
+    cmd_pub_.publish(cmd);
+    if (params_.gait_state_rate > 0 && now_ + 1e-9 >= next_gait_state_) {
+      next_gait_state_ = now_ + 1.0 / params_.gait_state_rate;
+      publishGaitState(stamp);
+    }
+    if (params_.marker_rate > 0 && now_ + 1e-9 >= next_marker_ && marker_pub_.getNumSubscribers() > 0) {
+      next_marker_ = now_ + 1.0 / params_.marker_rate;
+      publishMarkers(stamp);
+    }
+  }
+
+  void onWatchdog(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!js_) return;
+    const bool stale = (ros::WallTime::now() - last_js_wall_).toSec() > params_.joint_state_timeout;
+    if (stale && !js_stale_) {
+      NODELET_ERROR("TripodControllerNodelet: no /joint_states for %.2f s (wall): damping stance",
+                    params_.joint_state_timeout);
+      // One damping command so an actuator that runs on keeps only damping.
+      const int nj = static_cast<int>(joint_names_.size());
+      hexapod_description::JointCommand cmd;
+      cmd.header.stamp = js_->header.stamp;
+      cmd.tick = last_tick_;
+      cmd.name = joint_names_;
+      cmd.position.assign(nj, 0.0);
+      for (int k = 0; k < nj && index_[k] >= 0 && index_[k] < static_cast<int>(js_->position.size()); ++k)
+        cmd.position[k] = js_->position[index_[k]];
+      cmd.velocity.assign(nj, 0.0);
+      cmd.effort.assign(nj, 0.0);
+      cmd.kp.assign(nj, 0.0);
+      cmd.kd.assign(nj, params_.controller.joints.damping_kd);
+      cmd_pub_.publish(cmd);
+    }
+    if (!stale && js_stale_) NODELET_WARN("TripodControllerNodelet: /joint_states back: standing up again");
+    js_stale_ = stale;
+  }
+
+  // ---- outputs -------------------------------------------------------------------------------------
+  void publishRequest(const FootholdRequestData& r) {  // from update(), under mutex_
+    hexapod_planner::FootholdRequest m;
+    m.header.stamp = ros::Time(r.stamp);
+    m.header.frame_id = "odom";
+    m.step_id = r.step_id;
+    m.swing_group = r.swing_group >= 0 ? static_cast<uint8_t>(r.swing_group) : 255;
+    for (size_t k = 0; k < r.legs.size(); ++k) {
+      m.legs.push_back(static_cast<uint8_t>(r.legs[k]));
+      m.preplanned.push_back(toPoint(r.preplanned[k]));
+    }
+    m.max_adjustment = params_.max_adjustment;
+    m.deadline = params_.plan_deadline;
+    request_step_ = r.step_id;
+    request_stamp_ = r.stamp;
+    request_pub_.publish(m);
+  }
+
+  void publishGaitState(const ros::Time& stamp) {
+    hexapod_control::GaitState g;
+    g.header.stamp = stamp;
+    g.header.frame_id = "odom";
+    g.mode = static_cast<uint8_t>(controller_->mode());
+    g.step_id = controller_->currentStep();
+    const int group = controller_->swingGroup();
+    bool any_swing = false;
+    double phase = 0.0;
+    for (int i = 0; i < robot_.numLegs(); ++i) {
+      const auto& l = controller_->legs()[i];
+      g.contact.push_back(l.contact);
+      const bool sw = l.mode != Controller::LegMode::kStance;
+      g.swing.push_back(sw);
+      if (l.scheduled_swing) {
+        any_swing = true;
+        phase = std::max(phase, l.swing_phase);
+      }
+      g.foot_position.push_back(toPoint(l.foot));
+      g.foot_target.push_back(toPoint(l.target));
+      g.force.push_back(toVector(l.force));
+    }
+    g.swing_group = static_cast<uint8_t>(any_swing && group >= 0 ? group : int{hexapod_control::GaitState::SWING_NONE});
+    g.phase = phase;
+    const BodyState& b = controller_->bodyTarget();
+    g.body_target.position = toPoint(b.position);
+    const Eigen::Quaterniond q(b.rotation);
+    g.body_target.orientation.w = q.w();
+    g.body_target.orientation.x = q.x();
+    g.body_target.orientation.y = q.y();
+    g.body_target.orientation.z = q.z();
+    g.body_velocity_target.linear = toVector(b.velocity);
+    g.body_velocity_target.angular = toVector(b.angular_velocity);
+    g.qp_failures = controller_->qpFailures();
+    g.planned_steps = controller_->plannedSteps();
+    g.blind_steps = controller_->blindSteps();
+    gait_pub_.publish(g);
+  }
+
+  void publishMarkers(const ros::Time& stamp) {
+    visualization_msgs::MarkerArray arr;
+    auto base = [&](int id, int type, const char* ns) {
+      visualization_msgs::Marker m;
+      m.header.stamp = stamp;
+      m.header.frame_id = "odom";
+      m.ns = ns;
+      m.id = id;
+      m.type = type;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1.0;
+      m.lifetime = ros::Duration(0.5);
+      return m;
+    };
+    const auto& legs = controller_->legs();
+    auto poly = base(0, visualization_msgs::Marker::LINE_STRIP, "support_polygon");
+    poly.scale.x = 0.008;
+    poly.color.g = 0.8;
+    poly.color.a = 1.0;
+    std::vector<int> stance;
+    for (int i = 0; i < robot_.numLegs(); ++i)
+      if (legs[i].mode == Controller::LegMode::kStance) stance.push_back(i);
+    // order the stance feet by angle around their centroid
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i : stance) c += legs[i].foot;
+    if (!stance.empty()) c /= static_cast<double>(stance.size());
+    std::sort(stance.begin(), stance.end(), [&](int a, int b) {
+      return std::atan2(legs[a].foot.y() - c.y(), legs[a].foot.x() - c.x()) <
+             std::atan2(legs[b].foot.y() - c.y(), legs[b].foot.x() - c.x());
+    });
+    for (int i : stance) poly.points.push_back(toPoint(legs[i].foot));
+    if (!stance.empty()) poly.points.push_back(toPoint(legs[stance.front()].foot));
+    arr.markers.push_back(poly);
+    auto targets = base(1, visualization_msgs::Marker::SPHERE_LIST, "targets");
+    targets.scale.x = targets.scale.y = targets.scale.z = 0.03;
+    targets.color.r = 1.0;
+    targets.color.b = 1.0;
+    targets.color.a = 1.0;
+    for (const auto& l : legs)
+      if (l.mode != Controller::LegMode::kStance) targets.points.push_back(toPoint(l.target));
+    arr.markers.push_back(targets);
+    for (int i = 0; i < robot_.numLegs(); ++i) {
+      const auto& l = legs[i];
+      auto traj = base(10 + i, visualization_msgs::Marker::LINE_STRIP, "swing_trajectories");
+      traj.scale.x = 0.005;
+      traj.color.r = 1.0;
+      traj.color.g = 0.5;
+      traj.color.a = l.mode == Controller::LegMode::kStance ? 0.0 : 1.0;
+      for (int k = 0; k <= 20; ++k) {
+        Eigen::Vector3d p, v;
+        l.trajectory.evaluate(l.trajectory.duration() * k / 20.0, p, v);
+        traj.points.push_back(toPoint(p));
+      }
+      arr.markers.push_back(traj);
+      auto grf = base(20 + i, visualization_msgs::Marker::ARROW, "grf");
+      grf.scale.x = 0.01;
+      grf.scale.y = 0.02;
+      grf.color.b = 1.0;
+      grf.color.a = l.force.norm() > 1e-6 ? 1.0 : 0.0;
+      grf.points.push_back(toPoint(l.foot));
+      grf.points.push_back(toPoint(l.foot + l.force / 400.0));  // 400 N per metre
+      arr.markers.push_back(grf);
+    }
+    marker_pub_.publish(arr);
+  }
+
+  std::mutex mutex_;
+  hexapod_description::RobotDescription robot_;
+  ros_layer::NodeParams params_;
+  std::unique_ptr<Controller> controller_;
+  std::vector<std::string> joint_names_;
+  std::vector<int> index_;
+  std::unordered_map<std::string, int> foot_index_;
+  ros::Publisher cmd_pub_, gait_pub_, request_pub_, marker_pub_;
+  ros::Subscriber js_sub_, fc_sub_, imu_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
+  ros::WallTimer watchdog_;
+  sensor_msgs::JointState::ConstPtr js_;
+  hexapod_description::FootContactArray::ConstPtr fc_;
+  sensor_msgs::Imu::ConstPtr imu_;
+  nav_msgs::Odometry::ConstPtr odom_;
+  hexapod_perception::ElevationMap::ConstPtr map_;
+  VelocityCommand cmd_;
+  ros::WallTime last_js_wall_;
+  bool js_stale_ = false, have_tick_ = false, initialised_ = false;
+  uint64_t last_tick_ = 0;
+  double now_ = 0.0, next_gait_state_ = 0.0, next_marker_ = 0.0, request_stamp_ = -1e9;
+  unsigned request_step_ = 0, plans_late_ = 0, plans_ignored_ = 0;
+};
+
+}  // namespace hexapod_control
+
+PLUGINLIB_EXPORT_CLASS(hexapod_control::TripodControllerNodelet, nodelet::Nodelet)
