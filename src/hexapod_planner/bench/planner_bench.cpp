@@ -66,7 +66,9 @@ int main(int argc, char** argv) {
   NdciConfig ndci;
   if (std::getenv("BENCH_SIGMA")) ndci.sigma_x_cells = ndci.sigma_y_cells = std::atof(std::getenv("BENCH_SIGMA"));
   const NdciCostmap costmap(edge, ndci);
-  const FootholdOptimizerConfig defaults;
+  FootholdOptimizerConfig defaults;
+  if (std::getenv("BENCH_XTOL")) defaults.x_tolerance = std::atof(std::getenv("BENCH_XTOL"));
+  if (std::getenv("BENCH_FTOL")) defaults.f_tolerance = std::atof(std::getenv("BENCH_FTOL"));
 
   // ------------------------------------------------------------------ one J + grad J query
   {

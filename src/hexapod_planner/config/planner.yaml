@@ -16,6 +16,8 @@ solver: lbfgs             # lbfgs | slsqp | mma | ccsaq | lm | grid
 seed_step: 0.04           # lattice seed for the continuous solvers [m]: < 0 map resolution, 0 off
 max_iterations: 200       # objective evaluations (NLopt) or iterations (LM) [1, 100000]
 max_time: 0.005           # [s] per solve (0, 10]; on the limit the best point found is used
+x_tolerance: 1.0e-5      # [m] step tolerance of the solvers (0, 1e-2]
+f_tolerance: 1.0e-10     # [m] objective-change tolerance [0, 1e-2]
 grid_step: 0.0            # lattice step of the "grid" solver [m]; <= 0: map resolution
 
 # ROS layer

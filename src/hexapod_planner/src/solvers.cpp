@@ -239,17 +239,15 @@ SolverOutcome GridSolver::solve(const FootholdProblem& problem, const FootholdOp
     out.assign(static_cast<std::size_t>(new_side) * new_side, std::numeric_limits<double>::infinity());
     const std::vector<double>& prev = levels_[i - 1];
     const std::vector<double>& ci = cost_[i];
-    for (int pa = 0; pa < level_side; ++pa) {
-      for (int p = 0; p < side; ++p) {
-        double* orow = &out[static_cast<std::size_t>(pa + p) * new_side];
-        const double* crow = &ci[static_cast<std::size_t>(p) * side];
-        for (int pb = 0; pb < level_side; ++pb) {
-          const double m = prev[static_cast<std::size_t>(pa) * level_side + pb];
-          double* o = orow + pb;
-          for (int q = 0; q < side; ++q) {
-            const double v = m + crow[q];
-            o[q] = v < o[q] ? v : o[q];
-          }
+    // out(S + d) = min(out(S + d), prev(S) + c_i(d)): for each offset d, one shifted min over prev
+    // (long, branch-free inner loops).
+    for (int p = 0; p < side; ++p) {
+      for (int q = 0; q < side; ++q) {
+        const double c = ci[static_cast<std::size_t>(p) * side + q];
+        for (int pa = 0; pa < level_side; ++pa) {
+          double* o = &out[static_cast<std::size_t>(pa + p) * new_side + q];
+          const double* m = &prev[static_cast<std::size_t>(pa) * level_side];
+          for (int pb = 0; pb < level_side; ++pb) o[pb] = std::min(o[pb], m[pb] + c);
         }
       }
     }
