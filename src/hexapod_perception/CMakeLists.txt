@@ -40,8 +40,30 @@ install(TARGETS ${PROJECT_NAME}_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
+# ROS layer: the two nodelets (one plugin library, so they share the in-process map registry).
+add_library(${PROJECT_NAME}_nodelets
+  src/nodelets/map_registry.cpp src/nodelets/cloud_fusion_nodelet.cpp src/nodelets/elevation_map_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS ${PROJECT_NAME}_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test test/perception_core_test.cpp)
   target_include_directories(${PROJECT_NAME}_core_test PRIVATE test)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(${PROJECT_NAME}_faults_rostest test/perception_faults.test test/perception_faults_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_faults_rostest PRIVATE test ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_generate_messages_cpp)
 endif()
+
+add_executable(${PROJECT_NAME}_bench bench/perception_bench.cpp)
+target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core Threads::Threads)
+install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -65,27 +65,27 @@ FilterCounts CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& map_T_
   counts.in_range = ranged_->size();
   if (ranged_->empty()) return counts;
 
-  pcl::transformPointCloud(*ranged_, *transformed_, map_T_sensor.matrix());
-
-  // Map region (x, y around the robot) and height band (z).
+  // Map region (x, y around the robot) and height band (z), tested in the map frame: CropBox
+  // applies map_T_sensor to each point before the box test, so only the kept points are copied.
   pcl::CropBox<pcl::PointXYZ> crop;
-  crop.setInputCloud(transformed_);
+  crop.setInputCloud(ranged_);
+  crop.setTransform(Eigen::Affine3f(map_T_sensor.matrix()));
   crop.setMin(Eigen::Vector4f(region.min.x(), region.min.y(), region.min.z(), 1.f));
   crop.setMax(Eigen::Vector4f(region.max.x(), region.max.y(), region.max.z(), 1.f));
   crop.filter(*cropped_);
   counts.in_region = cropped_->size();
   if (cropped_->empty()) return counts;
+  Cloud& target = config_.voxel_size > 0.0 ? *transformed_ : out;
+  pcl::transformPointCloud(*cropped_, target, map_T_sensor.matrix());
 
   if (config_.voxel_size > 0.0) {
     // One centroid per voxel of the map grid: VoxelGrid indexes floor(p / leaf) in absolute map
     // coordinates, the same lattice as the OctoMap keys when leaf == map resolution.
     pcl::VoxelGrid<pcl::PointXYZ> voxel;
     const float leaf = static_cast<float>(config_.voxel_size);
-    voxel.setInputCloud(cropped_);
+    voxel.setInputCloud(transformed_);
     voxel.setLeafSize(leaf, leaf, leaf);
     voxel.filter(out);
-  } else {
-    out = *cropped_;
   }
   counts.output = out.size();
   return counts;

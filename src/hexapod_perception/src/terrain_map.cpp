@@ -298,7 +298,7 @@ std::size_t TerrainMap::crop(const Eigen::Vector3f& robot) {
   const std::uint16_t ky0 = key(box.min.y()), ky1 = key(box.max.y());
   const std::size_t deleted = tree_.cropXY(kx0, kx1, ky0, ky1);
   columns_.cropXY(kx0, kx1, ky0, ky1);
-  tree_.prune();
+  if (config_.prune_on_crop) tree_.prune();
   last_crop_center_ = robot;
   cropped_once_ = true;
   insertions_since_crop_ = 0;
@@ -371,6 +371,16 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
     grow(end_keys_.back());
   }
   if (end_keys_.empty()) return;
+  if (config_.carve_free_space) {
+    // Every clipped ray lies in the bounding box of its end point and the sensor, clipped to the
+    // kept box: grow the carve grid by the sensor's key clamped into the kept box.
+    const octomap::OcTreeKey bk0 = tree_.coordToKey(box.min.x(), box.min.y(), box.min.z());
+    const octomap::OcTreeKey bk1 = tree_.coordToKey(box.max.x(), box.max.y(), box.max.z());
+    const octomap::OcTreeKey ok = tree_.coordToKey(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
+    octomap::OcTreeKey c;
+    for (int a = 0; a < 3; ++a) c[a] = std::min(std::max(ok[a], bk0[a]), bk1[a]);
+    grow(c);
+  }
 
   // Ray start: the sensor, or where the ray enters the kept box (Liang-Barsky clip).
   const Eigen::Vector3d o = sensor_origin.cast<double>();
@@ -392,17 +402,6 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
     s = o + std::min(t0 + 1e-9, 1.0) * d;
     return true;
   };
-  if (config_.carve_free_space) {
-    Eigen::Vector3d s;
-    for (const auto& p : points) {
-      if (!box.contains(p.getVector3fMap())) continue;
-      if (clippedStart(p.getVector3fMap().cast<double>(), s)) {
-        // Clamp into the box so the start key stays inside the carve grid's bounds.
-        s = s.cwiseMax(bmin).cwiseMin(bmax - Eigen::Vector3d::Constant(1e-6));
-        grow(tree_.coordToKey(s.x(), s.y(), s.z()));
-      }
-    }
-  }
   const std::size_t nx = hi[0] - lo[0] + 1u, ny = hi[1] - lo[1] + 1u, nz = hi[2] - lo[2] + 1u;
   const std::size_t cells = nx * ny * nz;
   if (stamp_.size() < cells) {
@@ -426,12 +425,12 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
       const std::size_t idx = index(k[0] - lo[0], k[1] - lo[1], k[2] - lo[2]);
       if (stamp_[idx] == kHit) {
         Hit& h = hits_[slot_[idx]];
-        h.z_sum += p.z;
+        h.sum += p.getVector3fMap();
         ++h.n;
       } else {
         stamp_[idx] = kHit;
         slot_[idx] = static_cast<std::uint32_t>(hits_.size());
-        hits_.push_back({k, p.z, 1u});
+        hits_.push_back({k, p.getVector3fMap(), 1u});
       }
     }
   }
@@ -443,11 +442,10 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
   if (config_.carve_free_space) {
     const int merge_stop = config_.merge_stop_voxels;
     Eigen::Vector3d s;
-    std::size_t i = 0;
-    for (const auto& p : points) {
-      if (!box.contains(p.getVector3fMap())) continue;
-      const octomap::OcTreeKey& ek = end_keys_[i++];
-      const Eigen::Vector3d e = p.getVector3fMap().cast<double>();
+    for (const Hit& h : hits_) {
+      // One ray per distinct end voxel, to the mean of its points (discretised insertion).
+      const octomap::OcTreeKey& ek = h.key;
+      const Eigen::Vector3d e = (h.sum / static_cast<float>(h.n)).cast<double>();
       if (!clippedStart(e, s)) continue;
       s = s.cwiseMax(bmin).cwiseMin(bmax - Eigen::Vector3d::Constant(1e-6));
       if ((e - o).norm() > config_.max_range) continue;
@@ -522,7 +520,7 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
           tree_.updateCached(k, hit_log_, cache, was, is);
           if (is) {
             const Hit& h = hits_[slot_[row + z]];
-            const float zm = h.z_sum / static_cast<float>(h.n);
+            const float zm = h.sum.z() / static_cast<float>(h.n);
             if (was)
               columns_.upsert(k[0], k[1], k[2], zm, gain);
             else

@@ -161,6 +161,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, BoxScene, ::testing::Values("clipped_carve", "di
 TEST(CloudFilter, NanAndOutOfRangePointsAreIgnored) {
   Rig rig;
   rig.filter_config.max_depth = 1.5;
+  rig.map_config.keep_half_size = 2.5;  // so that the depth limit, not the crop, must drop them
   Scene scene;
   scene.boxes.push_back({Eigen::Vector3d(0.5, -0.1, 0.0), Eigen::Vector3d(0.7, 0.1, 0.12)});
   const Eigen::Isometry3d cam = test::robotCameraPose(kBase, 0.0);
@@ -180,8 +181,8 @@ TEST(CloudFilter, NanAndOutOfRangePointsAreIgnored) {
     dirty.push_back(pcl::PointXYZ(0.1f, nan, 0.5f));
     dirty.push_back(pcl::PointXYZ(0.f, 0.f, std::numeric_limits<float>::infinity()));
     // Beyond max_depth (1.8 m along the optical axis), yet inside the kept box and height band
-    // (about 2.3 m ahead, 0.3 m below the floor).
-    dirty.push_back(pcl::PointXYZ(0.001f * (k % 100), -1.1f, 1.8f));
+    // (about 2.4 m ahead, 0.22 m below the floor).
+    dirty.push_back(pcl::PointXYZ(0.001f * (k % 100), -1.2f, 1.8f));
     // Above and below the height band, inside the window.
     addWorld(Eigen::Vector3d(0.3 + 0.001 * k, 0.0, 0.25 + 0.6));
     addWorld(Eigen::Vector3d(0.3 + 0.001 * k, 0.1, 0.25 - 0.8));
@@ -286,6 +287,7 @@ TEST(TerrainMap, MergeStopCarvesNearlyAllOfTheFullTraversal) {
   const Scene scene = test::stripsScene();
   const Eigen::Isometry3d cam = test::robotCameraPose(kBase, 0.0);
   const Cloud c = test::render(scene, rig.cam, cam);
+  rig.map_config.merge_stop_voxels = 0;  // walk every ray fully
   TerrainMap full(rig.map_config);
   CloudFusion fa(rig.filter_config);
   const FusionStats a = fa.process(c, cam.cast<float>(), kBase.cast<float>(), full);

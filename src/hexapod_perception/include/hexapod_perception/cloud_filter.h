@@ -21,8 +21,10 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 struct CloudFilterConfig {
   double min_depth = 0.1;   ///< optical-axis depth below which points are dropped [m] (sensor min range)
   double max_depth = 3.0;   ///< optical-axis depth beyond which points are dropped [m] (noise grows ~ d^2)
-  double voxel_size = 0.02; ///< PCL VoxelGrid leaf [m]; 0 disables down-sampling. Equal to the map
-                            ///< resolution so one centroid lands in each OctoMap voxel.
+  /// PCL VoxelGrid leaf [m]; 0 (default) disables it. If used, equal to the map resolution so one
+  /// centroid lands in each OctoMap voxel. Off by default because TerrainMap's clipped carving
+  /// already merges the points of a voxel (mean point, one ray per voxel) at lower cost (bench).
+  double voxel_size = 0.0;
   /// Throws ConfigError naming the first bad parameter.
   void validate() const;
 };

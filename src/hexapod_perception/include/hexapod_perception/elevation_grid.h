@@ -23,8 +23,8 @@ struct ElevationGridConfig {
   int cols = 50;              ///< cells along y (paper: 50)
   double resolution = 0.02;   ///< cell edge [m]; an integer multiple of the map resolution
   double offset_ahead = 0.3;  ///< window centre ahead of base_link along its heading [m]
-  double band_min = -0.6;     ///< lowest accepted terrain height relative to base_link [m]
-  double band_max = 0.15;     ///< highest accepted terrain height relative to base_link [m]
+  double band_min = -0.5;     ///< lowest accepted terrain height relative to base_link [m]
+  double band_max = 0.2;     ///< highest accepted terrain height relative to base_link [m]
   /// Throws ConfigError naming the first bad parameter; map_resolution checks the multiple.
   void validate(double map_resolution) const;
 };

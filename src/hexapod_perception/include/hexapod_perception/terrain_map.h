@@ -44,13 +44,16 @@ struct TerrainMapConfig {
   double occupancy_threshold = 0.5;  ///< P above which a voxel counts as occupied
   InsertMode mode = InsertMode::kClippedCarve;
   bool carve_free_space = true;  ///< false: hits only (like elevation_mapping's raw map)
+  bool prune_on_crop = true;  ///< prune the tree after each crop (less memory, a periodic cost)
   /// kClippedCarve only: stop walking a ray (from its end point back to the sensor) after this many
   /// consecutive voxels already carved by other rays in the same cloud; 0 = walk every ray fully.
-  int merge_stop_voxels = 0;
+  int merge_stop_voxels = 8;
   double max_range = 4.0;    ///< rays longer than this are clipped (kFull/kDiscretized) [m]
-  double keep_half_size = 2.5;  ///< half edge of the x-y box kept around the robot [m]
-  double band_min = -0.6;    ///< lowest kept height relative to base_link [m]
-  double band_max = 0.4;     ///< highest kept height relative to base_link [m]
+  double keep_half_size = 1.5;  ///< half edge of the x-y box kept around the robot [m]; covers the
+                                ///< 2 x 1 m window 0.3 m ahead with 0.2 m to spare
+  double band_min = -0.5;    ///< lowest kept height relative to base_link [m]
+  double band_max = 0.2;     ///< highest kept height relative to base_link [m] (nothing above the
+                             ///< body is stepped on, so nothing above it is inserted or carved)
   double crop_distance = 0.25;  ///< re-crop (and prune) when the robot moved this far [m]
   int crop_every = 90;       ///< ... or after this many insertions
   double height_gain = 0.3;  ///< weight of a new cloud's voxel centroid in a voxel's height estimate
@@ -94,6 +97,13 @@ class ColumnIndex {
   /// Removes every column with kx outside [kx_min, kx_max] or ky outside [ky_min, ky_max].
   void cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min, std::uint16_t ky_max);
   void clear() { columns_.clear(); }
+  /// Calls f(kx, ky, cell) for every occupied voxel.
+  template <typename F>
+  void forEach(F&& f) const {
+    for (const auto& kv : columns_)
+      for (const ColumnCell& c : kv.second)
+        f(static_cast<std::uint16_t>(kv.first >> 16), static_cast<std::uint16_t>(kv.first & 0xffff), c);
+  }
   std::size_t numColumns() const { return columns_.size(); }
   std::size_t numCells() const;
   std::size_t memoryBytes() const;
@@ -185,7 +195,7 @@ class TerrainMap {
   std::vector<std::uint32_t> slot_;    ///< index into hits_ for hit cells
   struct Hit {
     octomap::OcTreeKey key;
-    float z_sum;
+    Eigen::Vector3f sum;  ///< sum of the points in the voxel [m]
     std::uint32_t n;
   };
   std::vector<Hit> hits_;

@@ -1,0 +1,240 @@
+/// hexapod_perception_bench: the perception benchmark on the ROS-free core.
+///
+/// Input as in the anchors: a synthetic 87 x 58 deg depth camera 1 m above the floor,
+/// pitched 45 deg down, looking at three 0.2 m wide, 0.12 m high strips, walking forward at
+/// 0.1 m/s; clouds at 30 Hz as packed float32 PointCloud2 buffers (16-byte points) of ~25k and
+/// ~100k points. A producer thread releases the clouds on a 30 Hz wall clock into a 2-deep queue
+/// (a roscpp subscriber queue: the oldest waiting cloud is dropped when a third arrives); the
+/// consumer runs the same code as the nodelets: unpack -> PCL filters -> OctoMap insertion with
+/// free-space carving -> elevation grid + edges -> message fill. Latency = release -> map filled.
+///
+/// Part 1 compares the insertion modes offline (same clouds, no clock) to justify the default.
+/// Prints BENCH lines; finishes in well under 3 minutes.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../test/support/synthetic_depth_camera.h"
+#include "hexapod_perception/cloud_fusion.h"
+#include "hexapod_perception/elevation_grid.h"
+
+using namespace hexapod_perception;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Packed {
+  std::vector<std::uint8_t> data;
+  std::size_t points = 0;
+  Eigen::Isometry3f map_T_sensor;
+  Eigen::Vector3f robot;
+};
+
+constexpr std::size_t kStep = 16;
+
+Packed pack(const Cloud& c, const Eigen::Isometry3d& pose, const Eigen::Vector3d& robot) {
+  Packed p;
+  p.points = c.size();
+  p.data.resize(c.size() * kStep);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const float xyz[3] = {c[i].x, c[i].y, c[i].z};
+    std::memcpy(&p.data[i * kStep], xyz, sizeof(xyz));
+  }
+  p.map_T_sensor = pose.cast<float>();
+  p.robot = robot.cast<float>();
+  return p;
+}
+
+/// `n` clouds 1 cm apart along x (the walk is played back and forth).
+std::vector<Packed> makeClouds(int width, int height, int n) {
+  const test::Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  test::CameraModel cam;
+  cam.width = width;
+  cam.height = height;
+  cam.max_range = 5.0;
+  std::vector<Packed> out;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d robot(0.01 * k, 0.0, 0.25);
+    const Eigen::Isometry3d pose = test::opticalPose(Eigen::Vector3d(robot.x(), 0.0, 1.0), 0.0, M_PI / 4);
+    out.push_back(pack(test::render(scene, cam, pose), pose, robot));
+  }
+  return out;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[k];
+}
+
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+
+struct Pipeline {
+  TerrainMapConfig map_config;
+  CloudFilterConfig filter_config;
+  ElevationGridConfig grid_config;
+  EdgeDetectorConfig edge_config;
+};
+
+struct StageTimes {
+  std::vector<double> unpack, filter, insert, crop, grid, total;
+};
+
+/// The consumer's work for one cloud; returns total ms.
+double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainMap& map, const Pipeline& cfg,
+                  StageTimes& st, std::size_t* points_out = nullptr) {
+  const auto t0 = Clock::now();
+  unpackXYZ(p.data.data(), p.points, kStep, 0, 4, 8, scratch);
+  const auto t1 = Clock::now();
+  const FusionStats fs = fusion.process(scratch, p.map_T_sensor, p.robot, map);
+  const auto t2 = Clock::now();
+  ElevationGrid g;
+  buildElevationGrid(map, cfg.grid_config, cfg.edge_config, p.robot.cast<double>(), 0.0, g);
+  // Message fill (the nodelet copies both layers into the ElevationMap message).
+  std::vector<float> msg_e(g.elevation), msg_d(g.edge);
+  const auto t3 = Clock::now();
+  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  st.unpack.push_back(ms(t0, t1));
+  st.filter.push_back(fs.filter_ms);
+  st.insert.push_back(fs.insert.insert_ms);
+  st.crop.push_back(fs.insert.crop_ms);
+  st.grid.push_back(ms(t2, t3));
+  st.total.push_back(ms(t0, t3));
+  if (points_out) *points_out = fs.counts.output;
+  return ms(t0, t3) + (msg_e.empty() && msg_d.empty() ? 1.0 : 0.0);
+}
+
+const Packed& playback(const std::vector<Packed>& clouds, std::size_t k) {
+  const std::size_t n = clouds.size(), period = 2 * n - 2;
+  const std::size_t r = k % period;
+  return clouds[r < n ? r : period - r];
+}
+
+void compareModes(const char* size, const std::vector<Packed>& clouds) {
+  struct Variant {
+    const char* name;
+    InsertMode mode;
+    int merge;
+    double voxel;
+  };
+  const Variant variants[] = {
+      {"full_rays_raw", InsertMode::kFullRays, 0, 0.0},
+      {"full_rays", InsertMode::kFullRays, 0, 0.02},
+      {"discretized", InsertMode::kDiscretized, 0, 0.02},
+      {"clipped_carve", InsertMode::kClippedCarve, 0, 0.02},
+      {"clipped_carve_merge8", InsertMode::kClippedCarve, 8, 0.02},
+      {"clipped_carve_novoxel", InsertMode::kClippedCarve, 0, 0.0},
+      {"clipped_carve_novoxel_merge8", InsertMode::kClippedCarve, 8, 0.0},
+  };
+  for (const Variant& v : variants) {
+    Pipeline cfg;
+    cfg.map_config.mode = v.mode;
+    cfg.map_config.merge_stop_voxels = v.merge;
+    cfg.filter_config.voxel_size = v.voxel;
+    TerrainMap map(cfg.map_config);
+    CloudFusion fusion(cfg.filter_config);
+    StageTimes st;
+    Cloud scratch;
+    const int n = (v.mode == InsertMode::kClippedCarve) ? 60 : 20;
+    for (int k = 0; k < n; ++k) processOne(playback(clouds, static_cast<std::size_t>(k)), scratch, fusion, map, cfg, st);
+    std::printf("BENCH perception.insert_mode.%s.%s filter_median_ms=%.2f insert_median_ms=%.2f insert_p95_ms=%.2f total_median_ms=%.2f\n",
+                v.name, size, quantile(st.filter, 0.5), quantile(st.insert, 0.5), quantile(st.insert, 0.95),
+                quantile(st.total, 0.5));
+    std::fflush(stdout);
+  }
+}
+
+void realTime(const char* size, const std::vector<Packed>& clouds, int num_clouds) {
+  Pipeline cfg;
+  TerrainMap map(cfg.map_config);
+  CloudFusion fusion(cfg.filter_config);
+  struct Item {
+    const Packed* cloud;
+    Clock::time_point released;
+  };
+  std::deque<Item> queue;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  std::size_t dropped = 0;
+  const double cpu0 = cpuSeconds();
+  const auto wall0 = Clock::now();
+  std::thread producer([&] {
+    const auto start = Clock::now();
+    for (int k = 0; k < num_clouds; ++k) {
+      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long>(k * 1e6 / 30.0)));
+      std::lock_guard<std::mutex> lock(mutex);
+      if (queue.size() >= 2) {
+        queue.pop_front();
+        ++dropped;
+      }
+      queue.push_back({&playback(clouds, static_cast<std::size_t>(k)), Clock::now()});
+      cv.notify_one();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    cv.notify_one();
+  });
+  StageTimes st;
+  std::vector<double> latency;
+  std::vector<double> pts;
+  Cloud scratch;
+  for (;;) {
+    Item it;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait(lock, [&] { return done || !queue.empty(); });
+      if (queue.empty()) break;
+      it = queue.front();
+      queue.pop_front();
+    }
+    std::size_t out = 0;
+    processOne(*it.cloud, scratch, fusion, map, cfg, st, &out);
+    pts.push_back(static_cast<double>(out));
+    latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - it.released).count());
+  }
+  producer.join();
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  const double cpu = 100.0 * (cpuSeconds() - cpu0) / wall;
+  std::printf("BENCH perception.latency.%s median_ms=%.2f p95_ms=%.2f dropped=%zu clouds=%d dropped_pct=%.1f cpu_pct=%.0f "
+              "points_in=%zu voxels_out_median=%.0f\n",
+              size, quantile(latency, 0.5), quantile(latency, 0.95), dropped, num_clouds,
+              100.0 * static_cast<double>(dropped) / num_clouds, cpu, clouds.front().points, quantile(pts, 0.5));
+  std::printf("BENCH perception.stages.%s unpack_median_ms=%.2f filter_median_ms=%.2f filter_p95_ms=%.2f "
+              "insert_median_ms=%.2f insert_p95_ms=%.2f crop_max_ms=%.2f grid_median_ms=%.2f total_p95_ms=%.2f "
+              "map_nodes=%zu map_mb=%.1f\n",
+              size, quantile(st.unpack, 0.5), quantile(st.filter, 0.5), quantile(st.filter, 0.95),
+              quantile(st.insert, 0.5), quantile(st.insert, 0.95), quantile(st.crop, 1.0), quantile(st.grid, 0.5),
+              quantile(st.total, 0.95), map.tree().size(), map.memoryBytes() / 1e6);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  const int num = quick ? 150 : 600;
+  // 192 x 130 = 24,960 and 384 x 260 = 99,840 pixels.
+  const std::vector<Packed> small = makeClouds(192, 130, 40);
+  const std::vector<Packed> large = makeClouds(384, 260, 40);
+  compareModes("25k", small);
+  compareModes("100k", large);
+  realTime("25k", small, num);
+  realTime("100k", large, num);
+  return 0;
+}

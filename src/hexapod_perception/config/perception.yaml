@@ -1,0 +1,49 @@
+# hexapod_perception parameters (loaded into both nodelets' private namespaces by
+# launch/perception.launch; read and validated in include/hexapod_perception/ros/params.h).
+map_frame: odom
+robot_frame: base_link
+cloud_topic: /camera/depth/points
+map_name: default                      # key of the shared map inside the nodelet manager
+update_topic: /perception/map_updated  # cloud_fusion -> elevation_map trigger (intra-process)
+cloud_queue_size: 10                   # tf2 MessageFilter queue [clouds] = 0.33 s of TF latency at 30 Hz
+tf_wait_warn: 0.2                      # [s]
+idle_publish_rate: 2.0                 # [Hz] re-publish when the camera is silent
+stale_timeout: 0.5                     # [s] no cloud for this long = camera stale (diagnostics WARN)
+points_rate: 5.0                       # [Hz] /elevation_map/points and /elevation_map/edges
+markers_rate: 1.0                      # [Hz] /octomap/occupied
+diagnostics_rate: 1.0                  # [Hz]
+
+cloud_filter:
+  min_depth: 0.1        # [m] along the optical axis
+  max_depth: 3.0        # [m]
+  voxel_size: 0.0       # [m] PCL VoxelGrid; 0 = off (the carve merges points per voxel, cheaper: docs/perception.md)
+
+terrain_map:
+  resolution: 0.02      # [m] voxel = grid cell (paper: 2 cm)
+  prob_hit: 0.7
+  prob_miss: 0.4
+  clamp_min: 0.12
+  clamp_max: 0.97
+  occupancy_threshold: 0.5
+  insert_mode: clipped_carve   # full_rays | discretized | clipped_carve (chosen by measurement)
+  carve_free_space: true
+  merge_stop_voxels: 8         # stop a ray after 8 voxels already carved by others (98 % of the voxels, 44 % of the steps)
+  max_range: 4.0        # [m]
+  keep_half_size: 1.5   # [m] map kept in x-y around base_link
+  band_min: -0.5        # [m] relative to base_link
+  band_max: 0.2         # [m]
+  crop_distance: 0.25   # [m]
+  crop_every: 90        # [clouds]
+  prune_on_crop: true
+  height_gain: 0.3
+
+elevation_grid:
+  rows: 100             # along x (paper: 100 x 50)
+  cols: 50              # along y
+  resolution: 0.02      # [m]
+  offset_ahead: 0.3     # [m] window centre ahead of base_link
+  band_min: -0.5        # [m] relative to base_link
+  band_max: 0.2         # [m]
+
+edge_detector:
+  radius: 1             # 3 x 3 morphological gradient
