@@ -299,3 +299,25 @@ TEST(NominalStance, PutsFeetWhereAsked) {
   }
   EXPECT_THROW(nominalStanceJointPositions(desc, 2.0, 0.23), SimError);
 }
+
+TEST_F(HexapodStanding, SubstepsStabiliseStiffJointDamping) {
+  // With the torque held over a 1 ms step there is no rotor inertia to absorb kd: kd = 12 N m s/rad
+  // on the light distal links chatters at 1 substep and is quiet when the PD is re-evaluated at 4.
+  auto chatter = [&](int substeps) {
+    SimConfig c = cfg;
+    c.fixed_base = true;
+    c.substeps = substeps;
+    c.spawn_position.z() = 1.0;
+    Simulator sim(desc, flatTerrain(), c);
+    EXPECT_TRUE(sim.setCommand(JointCommandData::hold(c.spawn_q, 100.0, 12.0)));
+    double m = 0;
+    for (int k = 0; k < 2000; ++k) {
+      sim.step();
+      if (k > 1000) m = std::max(m, sim.state().qd.cwiseAbs().maxCoeff());
+    }
+    EXPECT_NEAR(sim.time(), 2.0, 1e-9);  // substeps do not change the tick length
+    return m;
+  };
+  EXPECT_GT(chatter(1), 1.0);
+  EXPECT_LT(chatter(4), 1e-2);
+}

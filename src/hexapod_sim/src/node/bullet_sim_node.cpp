@@ -85,11 +85,11 @@ class BulletSimNode {
     for (int i = 0; i < sim_->numJoints(); ++i) joint_index_[sim_->jointNames()[i]] = i;
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 100);
-    contact_pub_ = nh_.advertise<hexapod_description::FootContactArray>("/foot_contacts", 100);
-    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/imu/data", 100);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/ground_truth/odom", 50);
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1000);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 1000);
+    contact_pub_ = nh_.advertise<hexapod_description::FootContactArray>("/foot_contacts", 1000);
+    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/imu/data", 1000);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/ground_truth/odom", 500);
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/points", 2);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/terrain_markers", 1, true);
     rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
