@@ -72,6 +72,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_foothold_optimizer_test test/foothold_optimizer_test.cpp)
   target_link_libraries(${PROJECT_NAME}_foothold_optimizer_test ${PROJECT_NAME}_core gtest_main)
 
+  catkin_add_gtest(${PROJECT_NAME}_conversions_test test/conversions_test.cpp)
+  target_include_directories(${PROJECT_NAME}_conversions_test PRIVATE include ${catkin_INCLUDE_DIRS}
+    ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+  target_link_libraries(${PROJECT_NAME}_conversions_test ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(${PROJECT_NAME}_conversions_test ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
   add_rostest_gtest(${PROJECT_NAME}_nodelet_rostest test/planner_nodelet.test test/planner_nodelet_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_nodelet_rostest PRIVATE include ${catkin_INCLUDE_DIRS}
     ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})

@@ -12,7 +12,9 @@
 #include <hexapod_perception/ElevationMap.h>
 #include <hexapod_planner/FootholdPlan.h>
 #include <hexapod_planner/FootholdRequest.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <mutex>
 
@@ -25,8 +27,20 @@ class PlannerNodeletTest : public ::testing::Test {
     request_pub_ = nh_.advertise<FootholdRequest>("foothold_request", 10);
     map_pub_ = nh_.advertise<hexapod_perception::ElevationMap>("elevation_map", 1, true);
     plan_sub_ = nh_.subscribe("foothold_plan", 10, &PlannerNodeletTest::onPlan, this);
+    costmap_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("planner/costmap", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      costmap_ = m;
+    });
+    marker_sub_ = nh_.subscribe<visualization_msgs::MarkerArray>("planner/footholds", 10,
+                                                                 [this](const visualization_msgs::MarkerArray::ConstPtr& m) {
+                                                                   std::lock_guard<std::mutex> lock(mutex_);
+                                                                   markers_ = m;
+                                                                 });
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
-    while ((request_pub_.getNumSubscribers() == 0 || plan_sub_.getNumPublishers() == 0) && ros::WallTime::now() < deadline) {
+    // Wait until every connection is up, so the nodelet sees our rviz subscriptions before the map.
+    while ((request_pub_.getNumSubscribers() == 0 || plan_sub_.getNumPublishers() == 0 ||
+            costmap_sub_.getNumPublishers() == 0 || marker_sub_.getNumPublishers() == 0) &&
+           ros::WallTime::now() < deadline) {
       ros::WallDuration(0.05).sleep();
     }
     ASSERT_GT(request_pub_.getNumSubscribers(), 0u) << "the planner nodelet did not subscribe /foothold_request";
@@ -110,7 +124,9 @@ class PlannerNodeletTest : public ::testing::Test {
 
   ros::NodeHandle nh_;
   ros::Publisher request_pub_, map_pub_;
-  ros::Subscriber plan_sub_;
+  ros::Subscriber plan_sub_, costmap_sub_, marker_sub_;
+  nav_msgs::OccupancyGrid::ConstPtr costmap_;
+  visualization_msgs::MarkerArray::ConstPtr markers_;
   std::mutex mutex_;
   std::vector<FootholdPlan::ConstPtr> plans_;
 };
@@ -174,6 +190,36 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
     EXPECT_NEAR(core.footholds[i].z(), plan->footholds[i].z, 1e-12);
   }
   EXPECT_EQ(plan->solver, toString(params.optimizer.solver));
+
+  // rviz views: the costmap on the map grid (edge cells high, flat ground 0) and the markers.
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
+    while (ros::WallTime::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        // The latest markers may still be those of a NO_MAP plan sent before the map arrived.
+        if (costmap_ && markers_ && markers_->markers.size() == 3 && !markers_->markers[1].points.empty() &&
+            std::abs(markers_->markers[1].points[0].x - plan->footholds[0].x) < 1e-12)
+          break;
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    ASSERT_TRUE(costmap_) << "no /planner/costmap although subscribed";
+    EXPECT_EQ(costmap_->info.width, 100u);
+    EXPECT_EQ(costmap_->info.height, 50u);
+    EXPECT_NEAR(costmap_->info.origin.position.x, -1.0, 1e-9);
+    ASSERT_EQ(costmap_->data.size(), 5000u);
+    // Cell (i = 49, j = 25) is on the step (x in [-0.02, 0)); (10, 25) is flat ground far away.
+    const double j_edge = costmap.evaluate(GridGeometry(costmap.geometry()).cellCenter(49, 25));
+    EXPECT_EQ(costmap_->data[25 * 100 + 49], std::lround(std::min(1.0, j_edge / params.costmap_scale) * 100));
+    EXPECT_GT(costmap_->data[25 * 100 + 49], 20);
+    EXPECT_EQ(costmap_->data[25 * 100 + 10], 0);
+    ASSERT_TRUE(markers_) << "no /planner/footholds although subscribed";
+    ASSERT_EQ(markers_->markers.size(), 3u);
+    EXPECT_EQ(markers_->markers[0].points.size(), 3u);  // preplanned
+    EXPECT_NEAR(markers_->markers[1].points[0].x, plan->footholds[0].x, 1e-12);  // optimised
+  }
 
   // A request much newer than the map (older than map_timeout): no map, preplanned footholds.
   const FootholdRequest late = tripodRequest(43, stamp + ros::Duration(params.map_timeout + 5.0));
