@@ -212,7 +212,7 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   const double cpu = 100.0 * (cpuSeconds() - cpu0) / wall;
   std::printf("BENCH perception.latency.%s median_ms=%.2f p95_ms=%.2f dropped=%zu clouds=%d dropped_pct=%.1f cpu_pct=%.0f "
-              "points_in=%zu voxels_out_median=%.0f\n",
+              "points_in=%zu points_out_median=%.0f\n",
               size, quantile(latency, 0.5), quantile(latency, 0.95), dropped, num_clouds,
               100.0 * static_cast<double>(dropped) / num_clouds, cpu, clouds.front().points, quantile(pts, 0.5));
   std::printf("BENCH perception.stages.%s unpack_median_ms=%.2f filter_median_ms=%.2f filter_p95_ms=%.2f "
