@@ -112,7 +112,12 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE
       HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
   endforeach()
+  find_package(rostest REQUIRED)
   if(HEXAPOD_HAVE_SIM)
+    add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/control_sim.test test/control_sim_rostest.cpp)
+    target_include_directories(${PROJECT_NAME}_sim_rostest PRIVATE ${catkin_INCLUDE_DIRS} ${HEXAPOD_SIM_INCLUDE_DIR})
+    target_link_libraries(${PROJECT_NAME}_sim_rostest ${catkin_LIBRARIES} ${HEXAPOD_SIM_CORE_LIBRARY} gtest)
+    add_dependencies(${PROJECT_NAME}_sim_rostest ${PROJECT_NAME}_generate_messages_cpp)
     catkin_add_gtest(${PROJECT_NAME}_closed_loop_test test/closed_loop_test.cpp TIMEOUT 600)
     target_link_libraries(${PROJECT_NAME}_closed_loop_test ${PROJECT_NAME}_harness gtest_main)
     target_compile_definitions(${PROJECT_NAME}_closed_loop_test PRIVATE
