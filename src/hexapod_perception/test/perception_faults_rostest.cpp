@@ -213,7 +213,9 @@ TEST(PerceptionFaults, KeepRunningReportAndRecover) {
 
   // TF 100 ms late: every cloud waits for its transform and is fused, none dropped.
   h.tf_delay = 0.1;
-  h.waitWall(0.5);
+  // Clouds now wait ~3 deep in the tf2 queue, which pushes out the last ghost_frame clouds still
+  // held from the previous phase (counted as drops); diagnostics lag up to 1 s: settle first.
+  h.waitWall(2.0);
   Harness::Snapshot s3a = h.snapshot();
   h.waitWall(2.0);
   Harness::Snapshot s3 = h.snapshot();
