@@ -32,6 +32,14 @@ btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); 
 Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 btQuaternion btq(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
 Eigen::Quaterniond eigq(const btQuaternion& q) { return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()); }
+Eigen::Isometry3d eigT(const btTransform& t) {
+  Eigen::Isometry3d r = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& b = t.getBasis();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.linear()(i, j) = b[i][j];
+  r.translation() = eig(t.getOrigin());
+  return r;
+}
 btTransform btT(const Eigen::Isometry3d& t) {
   return btTransform(btq(Eigen::Quaterniond(t.linear()).normalized()), bt(t.translation()));
 }
@@ -141,6 +149,9 @@ struct Simulator::Impl {
   }
 
   Eigen::Isometry3d comPose(int body) const {
+    // a collider sits at its body's COM frame and Bullet updates it after every step (and
+    // resetRobot does): O(1) instead of walking the chain
+    if (bodies[body].collider) return eigT(bodies[body].collider->getWorldTransform());
     const int i = bodies[body].mb_index;
     const btMatrix3x3 r = mb->localFrameToWorld(i, btMatrix3x3::getIdentity());
     btQuaternion q;

@@ -145,11 +145,22 @@ TEST(BulletSim, ServicesResetAndReportBadTerrain) {
   EXPECT_TRUE(rr.response.success) << rr.response.message;
   const double t = rec.clock;
   ASSERT_TRUE(waitClock(t + 1.0, 30.0));
-  std::lock_guard<std::mutex> l(rec.mu);
-  EXPECT_NEAR(rec.poses.back().second.x(), 1.0, 0.02);
+  {
+    std::lock_guard<std::mutex> l(rec.mu);  // released before waiting on callbacks below
+    EXPECT_NEAR(rec.poses.back().second.x(), 1.0, 0.02);
+  }
   rr.request.joint_positions = {1.0, 2.0};  // wrong size
   ASSERT_TRUE(ros::service::call("/bullet_sim/reset_robot", rr));
   EXPECT_FALSE(rr.response.success);
+  // a good terrain replaces the world and the latched markers (DELETEALL + ground + 7 strips)
+  std::string dir;
+  ASSERT_TRUE(ros::param::get("~terrain_dir", dir));
+  lt.request.path = dir + "/strips.yaml";
+  ASSERT_TRUE(ros::service::call("/bullet_sim/load_terrain", lt));
+  EXPECT_TRUE(lt.response.success) << lt.response.message;
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(5.0);
+  while (rec.markers != 9 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
+  EXPECT_EQ(rec.markers.load(), 9);
 }
 
 int main(int argc, char** argv) {

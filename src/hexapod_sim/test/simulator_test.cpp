@@ -176,6 +176,34 @@ TEST(SimulatorPhysics, SphereFeetUseTheirOwnFriction) {
   EXPECT_GT(slideDistance(urdf, feet, 1.1 * theta_c, 0.4, 1.0, 1.0, 0.07), 0.05);
 }
 
+TEST(SimulatorPhysics, ContactMonitorReportsSlipOfASlidingBody) {
+  // A translating rigid body: every foot's contact point moves with the body's velocity.
+  const std::string urdf = writeTemp(boxUrdf(0.3, 0.2, 0.05, 2.0, true, 0.02), ".urdf");
+  SimConfig cfg;
+  const double theta = 1.3 * std::atan(0.4);
+  cfg.gravity = 9.81 * Eigen::Vector3d(std::sin(theta), 0, -std::cos(theta));
+  cfg.foot_friction = 0.4;
+  cfg.ground_friction = 1.0;
+  cfg.spawn_position = Eigen::Vector3d(0, 0, 0.07);
+  Simulator sim(urdf, {}, {"foot0", "foot1", "foot2", "foot3"}, flatTerrain(), cfg);
+  for (int k = 0; k < 600; ++k) sim.step();
+  const double v1 = sim.state().base_linear_velocity.head<2>().norm();
+  for (int k = 0; k < 200; ++k) sim.step();
+  const auto& s = sim.state();
+  const double v = s.base_linear_velocity.head<2>().norm();
+  EXPECT_NEAR((v - v1) / 0.2, 9.81 * (std::sin(theta) - 0.4 * std::cos(theta)), 0.05);
+  EXPECT_GT(v, 0.3);
+  double total = 0;
+  for (const auto& f : s.feet) {
+    EXPECT_TRUE(f.in_contact);
+    EXPECT_NEAR(f.slip_speed, v, 0.02 * v);
+    total += f.normal_force;
+  }
+  // Coulomb sliding: the normal forces carry m g cos(theta), and a = g (sin - mu cos)
+  const double m = sim.totalMass();
+  EXPECT_NEAR(total, m * 9.81 * std::cos(theta), 0.03 * m * 9.81);
+}
+
 class HexapodStanding : public ::testing::Test {
  protected:
   void SetUp() override {
