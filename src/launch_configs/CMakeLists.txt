@@ -13,13 +13,30 @@ set(STACK_PACKAGES roscpp std_msgs geometry_msgs hexapod_description hexapod_per
 find_package(catkin REQUIRED COMPONENTS ${STACK_PACKAGES})
 catkin_package(CATKIN_DEPENDS ${STACK_PACKAGES})
 
+find_package(Eigen3 REQUIRED)
+include_directories(${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+# Drives one walking run and records its ground-truth metrics (hexapod_sim/walk_metrics.h).
+add_executable(walk_experiment src/walk_experiment_node.cpp)
+target_link_libraries(walk_experiment ${catkin_LIBRARIES})
+add_dependencies(walk_experiment ${catkin_EXPORTED_TARGETS})
+install(TARGETS walk_experiment RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/snapshot.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  include_directories(${catkin_INCLUDE_DIRS})
+  catkin_add_gtest(launch_configs_walk_metrics_test test/walk_metrics_test.cpp)
+  target_link_libraries(launch_configs_walk_metrics_test ${catkin_LIBRARIES} gtest_main)
   add_rostest_gtest(launch_configs_msg_roundtrip_rostest test/msg_roundtrip.test test/msg_roundtrip_rostest.cpp)
   target_link_libraries(launch_configs_msg_roundtrip_rostest ${catkin_LIBRARIES})
   add_dependencies(launch_configs_msg_roundtrip_rostest ${catkin_EXPORTED_TARGETS})
+
+  # Full stack on the simulator (one test executable, two scenarios).
+  add_executable(launch_configs_stack_rostest EXCLUDE_FROM_ALL test/stack_rostest.cpp)
+  target_link_libraries(launch_configs_stack_rostest ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(tests launch_configs_stack_rostest)
+  add_rostest(test/stack_blind_flat.test DEPENDENCIES launch_configs_stack_rostest)
+  add_rostest(test/stack_perceptive_strips.test DEPENDENCIES launch_configs_stack_rostest)
 endif()

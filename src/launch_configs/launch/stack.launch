@@ -1,7 +1,7 @@
 <launch>
   <!-- The full stack on the simulator: bullet_sim, robot_state_publisher, the controller, and (unless
        blind) perception + the foothold planner, all nodelets in one manager. -->
-  <arg name="terrain" default="$(find hexapod_sim)/config/terrains/strips.yaml"/>
+  <arg name="terrain" default="$(find hexapod_sim)/config/terrains/strips.yaml"/>  <!-- a terrain file -->
   <arg name="blind" default="false"/>          <!-- true: planner off, the controller walks on Eq. 3 footholds -->
   <arg name="perception" default="$(eval not arg('blind'))"/>
   <arg name="lockstep" default="true"/>
@@ -13,8 +13,10 @@
   <param name="robot_description" textfile="$(find hexapod_description)/urdf/hexapod.urdf"/>
 
   <include file="$(find hexapod_sim)/launch/sim.launch">
-    <arg name="terrain" value="$(arg terrain)"/>
+    <arg name="terrain_file" value="$(arg terrain)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
+    <!-- lockstep runs as fast as the controller answers; free-running is throttled to real time -->
+    <arg name="real_time" value="$(eval not arg('lockstep'))"/>
     <arg name="camera" value="$(arg camera)"/>
   </include>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

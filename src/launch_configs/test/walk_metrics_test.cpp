@@ -18,10 +18,10 @@ Terrain boxTerrain() {
   return t;
 }
 
-struct Run {
+struct Trace {
   WalkMetrics m;
   double t = 0;
-  Run(const Terrain* terrain) : m(1, terrain) {}
+  Trace(const Terrain* terrain) : m(1, terrain) {}
   void tick(bool contact, double slip, const Eigen::Vector3d& p, double roll = 0, bool rec = true) {
     Eigen::Quaterniond q(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
     m.update(t, {contact}, {slip}, {p}, Eigen::Vector3d(p.x(), p.y(), 0.3), q, rec);
@@ -33,7 +33,7 @@ struct Run {
 
 TEST(WalkMetrics, SlidingStanceIsOneSlip) {
   Terrain flat = hexapod_sim::flatTerrain();
-  Run r(&flat);
+  Trace r(&flat);
   for (int k = 0; k < 100; ++k) r.tick(false, 0, {0, 0, 0});
   // touchdown, 30 ms settle with a large impact speed (ignored), then 0.1 s sliding at 0.5 m/s = 5 cm
   for (int k = 0; k < 30; ++k) r.tick(true, 2.0, {0, 0, 0});
@@ -47,7 +47,7 @@ TEST(WalkMetrics, SlidingStanceIsOneSlip) {
 
 TEST(WalkMetrics, SmallSlideAndImpactAreNotSlips) {
   Terrain flat = hexapod_sim::flatTerrain();
-  Run r(&flat);
+  Trace r(&flat);
   for (int k = 0; k < 20; ++k) r.tick(true, 5.0, {0, 0, 0});   // impact inside settle time
   for (int k = 0; k < 30; ++k) r.tick(true, 0.5, {0, 0, 0});   // 1.5 cm < 2 cm
   // a 10 ms contact loss does not start a new stance, so the sliding is not reset but stays below 2 cm
@@ -60,7 +60,7 @@ TEST(WalkMetrics, SmallSlideAndImpactAreNotSlips) {
 
 TEST(WalkMetrics, SlipsCountOncePerStanceAndOnlyWhileRecording) {
   Terrain flat = hexapod_sim::flatTerrain();
-  Run r(&flat);
+  Trace r(&flat);
   for (int step = 0; step < 3; ++step) {
     for (int k = 0; k < 300; ++k) r.tick(true, 0.5, {0, 0, 0}, 0, step != 1);  // 13.5 cm of sliding
     for (int k = 0; k < 100; ++k) r.tick(false, 0, {0, 0, 0}, 0, step != 1);
@@ -72,8 +72,8 @@ TEST(WalkMetrics, SlipsCountOncePerStanceAndOnlyWhileRecording) {
 
 TEST(WalkMetrics, TouchdownsNearStripEdgesAreFound) {
   Terrain strip = boxTerrain();
-  Run r(&strip);
-  const double xs[] = {0.5, 0.91, 0.985, 1.0, 1.08, 1.115, 1.5};
+  Trace r(&strip);
+  const double xs[] = {0.5, 0.91, 0.88, 1.0, 1.08, 1.115, 0.86};  // strip spans x in [0.9, 1.1]
   const bool near[] = {false, true, true, false, true, true, false};
   int expected = 0;
   for (int k = 0; k < 7; ++k) {
@@ -87,7 +87,7 @@ TEST(WalkMetrics, TouchdownsNearStripEdgesAreFound) {
 
 TEST(WalkMetrics, AttitudeVarianceAndFall) {
   Terrain flat = hexapod_sim::flatTerrain();
-  Run r(&flat);
+  Trace r(&flat);
   const double a = 0.05;
   for (int k = 0; k < 10000; ++k) r.tick(false, 0, {0, 0, 0}, a * std::sin(2 * M_PI * k / 1000.0));
   auto t = r.m.totals();

@@ -1,0 +1,126 @@
+// Full-stack rostest: simulator + controller (+ perception + planner unless ~blind) come up, the robot
+// stands, walks forward on command, and — with the planner on — every lift-off gets a plan, the
+// perception publishes maps, and the robot does not fall. Judged on the simulator's ground truth.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <geometry_msgs/Twist.h>
+#include <hexapod_control/GaitState.h>
+#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_planner/FootholdRequest.h>
+#include <nav_msgs/Odometry.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+
+namespace {
+
+struct Recorder {
+  std::mutex mu;
+  nav_msgs::Odometry::ConstPtr odom;
+  hexapod_control::GaitState::ConstPtr gait;
+  int maps = 0, requests = 0, plans = 0, plans_ok = 0;
+  double min_height = 1e9, max_tilt = 0;
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    odom = m;
+    const auto& q = m->pose.pose.orientation;
+    // tilt of the body z axis from vertical
+    const double zz = 1 - 2 * (q.x * q.x + q.y * q.y);
+    max_tilt = std::max(max_tilt, std::acos(std::max(-1.0, std::min(1.0, zz))));
+    min_height = std::min(min_height, m->pose.pose.position.z);
+  }
+  void onGait(const hexapod_control::GaitState::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    gait = m;
+  }
+};
+
+double simNow(Recorder& r) {
+  std::lock_guard<std::mutex> l(r.mu);
+  return r.odom ? r.odom->header.stamp.toSec() : -1;
+}
+
+// Waits (wall clock bounded) until pred() holds.
+template <typename P>
+bool waitFor(P pred, double wall_seconds) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_seconds);
+  while (ros::WallTime::now() < end) {
+    if (pred()) return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return pred();
+}
+
+}  // namespace
+
+TEST(Stack, StandsAndWalks) {
+  ros::NodeHandle nh, pnh("~");
+  bool blind = true;
+  double speed = 0.15, walk_time = 8.0, min_distance_ratio = 0.8, min_height = 0.12;
+  pnh.param("blind", blind, blind);
+  pnh.param("speed", speed, speed);
+  pnh.param("walk_time", walk_time, walk_time);
+  pnh.param("min_distance_ratio", min_distance_ratio, min_distance_ratio);
+  pnh.param("min_height", min_height, min_height);
+
+  Recorder rec;
+  auto hints = ros::TransportHints().tcpNoDelay();
+  auto s1 = nh.subscribe("ground_truth/odom", 10, &Recorder::onOdom, &rec, hints);
+  auto s2 = nh.subscribe("gait_state", 10, &Recorder::onGait, &rec);
+  auto s3 = nh.subscribe<hexapod_perception::ElevationMap>("elevation_map", 2, [&](const auto&) { ++rec.maps; });
+  auto s4 = nh.subscribe<hexapod_planner::FootholdRequest>("foothold_request", 10, [&](const auto&) { ++rec.requests; });
+  auto s5 = nh.subscribe<hexapod_planner::FootholdPlan>("foothold_plan", 10, [&](const hexapod_planner::FootholdPlan::ConstPtr& p) {
+    ++rec.plans;
+    if (p->status == hexapod_planner::FootholdPlan::STATUS_OK || p->status == hexapod_planner::FootholdPlan::STATUS_MAX_ITERATIONS) ++rec.plans_ok;
+  });
+  ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+
+  ASSERT_TRUE(waitFor([&] { return simNow(rec) > 0; }, 60)) << "no /ground_truth/odom from the simulator";
+  ASSERT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> l(rec.mu);
+    return rec.gait && rec.gait->mode == hexapod_control::GaitState::MODE_STANDING;
+  }, 120)) << "the controller never reported MODE_STANDING";
+  // stand a second
+  const double t_stand = simNow(rec);
+  ASSERT_TRUE(waitFor([&] { return simNow(rec) > t_stand + 1.0; }, 60));
+  double x0, y0;
+  {
+    std::lock_guard<std::mutex> l(rec.mu);
+    x0 = rec.odom->pose.pose.position.x;
+    y0 = rec.odom->pose.pose.position.y;
+    EXPECT_GT(rec.odom->pose.pose.position.z, 0.18) << "standing body height";
+  }
+  geometry_msgs::Twist t;
+  t.linear.x = speed;
+  const double t0 = simNow(rec);
+  ASSERT_TRUE(waitFor([&] {
+    cmd.publish(t);
+    return simNow(rec) > t0 + walk_time;
+  }, 600)) << "sim time did not advance while walking";
+  cmd.publish(geometry_msgs::Twist());
+  std::lock_guard<std::mutex> l(rec.mu);
+  const double dx = rec.odom->pose.pose.position.x - x0, dy = rec.odom->pose.pose.position.y - y0;
+  EXPECT_GT(dx, min_distance_ratio * speed * walk_time) << "walked " << dx << " m in " << walk_time << " s";
+  EXPECT_LT(std::abs(dy), 0.15 * std::max(dx, 0.1)) << "lateral drift";
+  EXPECT_GT(rec.min_height, min_height) << "the body came down: fall";
+  EXPECT_LT(rec.max_tilt, 0.35) << "the body tilted by " << rec.max_tilt << " rad";
+  EXPECT_NE(rec.gait->mode, hexapod_control::GaitState::MODE_DAMPING) << "the controller went into its safe damping mode";
+  if (!blind) {
+    EXPECT_GT(rec.maps, 10) << "perception published too few elevation maps";
+    EXPECT_GT(rec.requests, 5) << "the controller sent too few foothold requests";
+    EXPECT_GE(rec.plans, rec.requests - 1) << "the planner did not answer every request";
+    EXPECT_GE(rec.plans_ok, 0.8 * rec.plans) << "too few plans with an OK status";
+    EXPECT_GT(rec.gait->planned_steps, 0u) << "the controller never used a plan";
+  }
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "stack_rostest");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
