@@ -102,15 +102,19 @@ def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
     t0 = time.time()
     with open(log, "w") as logf:
         proc = subprocess.Popen(cmd, env=env, stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
-        shots = list(snapshots or [])
+        taken = []
+        next_shot = 8.0  # rviz needs a few seconds to come up
         try:
             while proc.poll() is None:
                 if time.time() - t0 > args.wall_timeout:
                     print(f"[experiment] {label}: wall-clock timeout after {args.wall_timeout} s", flush=True)
                     break
-                if shots and time.time() - t0 >= shots[0][0]:
-                    xvfb.shot(shots.pop(0)[1])
-                time.sleep(0.2)
+                if snapshots and time.time() - t0 >= next_shot:
+                    path = os.path.join(out_dir, f"{label}_frame{len(taken):03d}.png")
+                    xvfb.shot(path)
+                    taken.append(path)
+                    next_shot += 2.0
+                time.sleep(0.1)
         finally:
             if proc.poll() is None:
                 os.killpg(proc.pid, signal.SIGINT)
@@ -121,6 +125,14 @@ def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
                     proc.wait()
             if xvfb:
                 xvfb.close()
+    if snapshots and taken:
+        # keep `snapshots` frames evenly spread over the run (the last one may show the shutdown)
+        usable = [p for p in taken[:-1] if os.path.getsize(p) > 0] or taken
+        keep = [usable[round(i * (len(usable) - 1) / max(1, snapshots - 1))] for i in range(min(snapshots, len(usable)))]
+        for i, src in enumerate(keep):
+            shutil.copy(src, os.path.join(out_dir, f"walk_{i}.png"))
+        for p in taken:
+            os.remove(p)
     wall = time.time() - t0
     if not os.path.exists(result):
         print(f"[experiment] {label}: no result (see {log})", flush=True)
@@ -199,6 +211,8 @@ def main():
     args = p.parse_args()
     if args.terrain is None:
         args.terrain = os.path.join(share_dir("hexapod_sim"), "config", "terrains", "strips.yaml")
+    args.out = os.path.abspath(args.out)  # nodes run with ~/.ros as their working directory
+    args.terrain = os.path.abspath(args.terrain)
     os.makedirs(args.out, exist_ok=True)
     terrains = os.path.join(args.out, "terrains")
     os.makedirs(terrains, exist_ok=True)
@@ -207,10 +221,10 @@ def main():
     if args.demo:
         args.seeds = 1
         terrain = seeded_terrain(args.terrain, args.first_seed, terrains)
-        shots = [(t, os.path.join(args.out, f"walk_{i}.png")) for i, t in enumerate((25, 45, 65, 85))]
-        runs.append(run_once("optimised", terrain, args.first_seed, args.out, args, snapshots=shots))
+        runs.append(run_once("optimised", terrain, args.first_seed, args.out, args, snapshots=4))
         runs.append(run_once("blind", terrain, args.first_seed, args.out, args))
-        images = [s[1] for s in shots if os.path.exists(s[1])]
+        images = [os.path.join(args.out, f"walk_{i}.png") for i in range(4)]
+        images = [i for i in images if os.path.exists(i)]
         extra = "## Snapshots\n\n" + "\n".join(f"![{os.path.basename(i)}]({os.path.basename(i)})" for i in images)
         if os.path.exists(os.path.join(args.out, "robot.png")):
             extra += "\n![robot model](robot.png)"
