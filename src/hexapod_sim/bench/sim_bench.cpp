@@ -59,8 +59,11 @@ void physics(const hexapod_description::RobotDescription& desc, const std::strin
   double mean = 0;
   for (double u : us) mean += u;
   mean /= n;
-  std::printf("BENCH sim.physics.%s%s median_us=%.1f p99_us=%.1f rtf=%.1f\n", terrain.c_str(), walking ? ".walking" : "",
-              percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean);
+  // rtf from the mean step time (what a run achieves, including preemption by other processes) and
+  // from the median (the simulator's own cost on a busy shared machine)
+  std::printf("BENCH sim.physics.%s%s median_us=%.1f p99_us=%.1f rtf=%.1f rtf_median=%.1f\n", terrain.c_str(),
+              walking ? ".walking" : "", percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean,
+              1000.0 / percentile(us, 0.5));
   std::fflush(stdout);
 }
 

@@ -263,6 +263,16 @@ TEST_F(HexapodStanding, ActuatorClampsToEffortAndHoldsLastCommand) {
   for (const auto& f : sim.state().feet) EXPECT_FALSE(f.in_contact);
 }
 
+TEST_F(HexapodStanding, FreeFallingImuFeelsNoSpecificForce) {
+  cfg.spawn_position.z() = 2.0;
+  Simulator sim(desc, flatTerrain(), cfg);
+  for (int k = 0; k < 200; ++k) sim.step();
+  const auto& s = sim.state();
+  EXPECT_LT(s.imu.linear_acceleration.norm(), 1e-6);
+  EXPECT_NEAR(s.base_linear_velocity.z(), -9.81 * sim.time(), 1e-9);
+  EXPECT_NEAR(s.base_position.z(), 2.0 - 0.5 * 9.81 * sim.time() * sim.time(), 1e-3);  // semi-implicit Euler
+}
+
 TEST_F(HexapodStanding, BadCommandsAreRejectedAndCounted) {
   Simulator sim(desc, flatTerrain(), cfg);
   const JointCommandData good = JointCommandData::hold(cfg.spawn_q, 100.0, 2.0);
@@ -348,4 +358,21 @@ TEST_F(HexapodStanding, SubstepsStabiliseStiffJointDamping) {
   };
   EXPECT_GT(chatter(1), 1.0);
   EXPECT_LT(chatter(4), 1e-2);
+}
+
+TEST_F(HexapodStanding, IdenticalInputsGiveIdenticalRuns) {
+  auto run = [&]() {
+    Simulator sim(desc, loadTerrainFile(hexapod_sim_test::terrainPath("random_blocks")), cfg);
+    JointCommandData c = JointCommandData::hold(cfg.spawn_q, 200.0, 4.0);
+    for (int k = 0; k < 1500; ++k) {
+      c.position[1] = cfg.spawn_q[1] + 0.3 * std::sin(0.01 * k);
+      sim.setCommand(c);
+      sim.step();
+    }
+    return sim.state();
+  };
+  const SimState a = run(), b = run();
+  EXPECT_EQ(a.base_position, b.base_position);
+  EXPECT_EQ(a.q, b.q);
+  EXPECT_EQ(a.qd, b.qd);
 }
