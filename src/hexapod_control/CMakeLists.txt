@@ -57,7 +57,7 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC ${HEXAPOD_DESCRIPTION_CORE_LIB
 
 # ---- ROS layer: the nodelet --------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelet src/nodelets/tripod_controller_nodelet.cpp)
-target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS}
+target_include_directories(${PROJECT_NAME}_nodelet BEFORE PRIVATE include ${catkin_INCLUDE_DIRS}
   ${HEXAPOD_PLANNER_MSG_INCLUDE_DIR} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
@@ -113,9 +113,13 @@ if(CATKIN_ENABLE_TESTING)
       HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
   endforeach()
   find_package(rostest REQUIRED)
+  add_rostest_gtest(${PROJECT_NAME}_bad_input_rostest test/control_bad_input.test test/control_bad_input_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_bad_input_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_bad_input_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest)
+  add_dependencies(${PROJECT_NAME}_bad_input_rostest ${PROJECT_NAME}_generate_messages_cpp)
   if(HEXAPOD_HAVE_SIM)
     add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/control_sim.test test/control_sim_rostest.cpp)
-    target_include_directories(${PROJECT_NAME}_sim_rostest PRIVATE ${catkin_INCLUDE_DIRS} ${HEXAPOD_SIM_INCLUDE_DIR})
+    target_include_directories(${PROJECT_NAME}_sim_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS} ${HEXAPOD_SIM_INCLUDE_DIR})
     target_link_libraries(${PROJECT_NAME}_sim_rostest ${catkin_LIBRARIES} ${HEXAPOD_SIM_CORE_LIBRARY} gtest)
     add_dependencies(${PROJECT_NAME}_sim_rostest ${PROJECT_NAME}_generate_messages_cpp)
     catkin_add_gtest(${PROJECT_NAME}_closed_loop_test test/closed_loop_test.cpp TIMEOUT 600)

@@ -168,22 +168,21 @@ TEST(ControlSim, WalksThreeMetresWithoutSlips) {
 TEST(ControlSim, EveryTickAnsweredInLockstep) {
   std::lock_guard<std::mutex> l(mon->m);
   ASSERT_GT(mon->state_ticks.size(), 10000u);
-  // every command answers a published tick ...
-  size_t unknown = 0;
-  for (uint64_t t : mon->answered_ticks) unknown += mon->state_ticks.count(t) == 0;
-  EXPECT_EQ(unknown, 0u);
-  // ... and every tick after the controller's subscriptions were all up (the first 200 ticks after its first
-  // answer: its topics connect one by one, and a tick whose IMU message predates the IMU connection cannot be
-  // answered) was answered, up to the newest answer seen (later ones may be in flight on another connection).
-  const uint64_t first = *mon->answered_ticks.begin() + 200;
+  ASSERT_GT(mon->answered_ticks.size(), 10000u);
+  // The answers form one gap-free run of ticks: in lockstep the simulator advances only on the answer of its
+  // current tick, so a skipped tick would show as a gap (and a 1 s lockstep timeout in the simulator). The
+  // first 200 ticks are excluded: the controller's topics connect one by one. (Compared with the command
+  // stream only: under load this test's own subscriber may drop some /foot_contacts messages.)
+  const uint64_t first = *mon->answered_ticks.begin() + 200, last = *mon->answered_ticks.rbegin();
   size_t missing = 0;
   std::string which;
-  for (uint64_t t : mon->state_ticks)
-    if (t >= first && t < *mon->answered_ticks.rbegin() && mon->answered_ticks.count(t) == 0) {
-      ++missing;
-      which += " " + std::to_string(t);
+  for (uint64_t t = first; t <= last; ++t)
+    if (mon->answered_ticks.count(t) == 0) {
+      if (++missing <= 20) which += " " + std::to_string(t);
     }
-  EXPECT_EQ(missing, 0u) << "unanswered ticks:" << which << " (first answer " << first - 200 << ")";
+  EXPECT_EQ(missing, 0u) << "unanswered ticks:" << which;
+  // and the answers follow the published ticks (none from the future)
+  EXPECT_LE(last, *mon->state_ticks.rbegin() + 1);
 }
 
 int main(int argc, char** argv) {
@@ -195,8 +194,8 @@ int main(int argc, char** argv) {
   ros::Publisher p = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
   cmd_pub = &p;
   auto s1 = nh.subscribe("/ground_truth/odom", 100, &Monitor::onOdom, &m);
-  auto s2 = nh.subscribe("/foot_contacts", 1000, &Monitor::onContacts, &m);
-  auto s3 = nh.subscribe("/joint_command", 1000, &Monitor::onCommand, &m);
+  auto s2 = nh.subscribe("/foot_contacts", 10000, &Monitor::onContacts, &m, ros::TransportHints().tcpNoDelay());
+  auto s3 = nh.subscribe("/joint_command", 10000, &Monitor::onCommand, &m, ros::TransportHints().tcpNoDelay());
   auto s4 = nh.subscribe("/gait_state", 100, &Monitor::onGait, &m);
   ros::AsyncSpinner spinner(2);
   spinner.start();

@@ -77,7 +77,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     joint_names_ = robot_.jointNames();
     for (int i = 0; i < robot_.numLegs(); ++i) foot_index_[robot_.legs[i].foot_link] = i;
 
-    cmd_pub_ = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10);
+    cmd_pub_ = nh.advertise<hexapod_description::JointCommand>("/joint_command", 1000);  // slow listeners must not lose ticks
     gait_pub_ = nh.advertise<hexapod_control::GaitState>("/gait_state", 10);
     request_pub_ = nh.advertise<hexapod_planner::FootholdRequest>("/foothold_request", 10);
     marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
@@ -90,7 +90,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     plan_sub_ = nh.subscribe("/foothold_plan", 10, &TripodControllerNodelet::onPlan, this);
     if (params_.use_elevation_map)
       map_sub_ = nh.subscribe("/elevation_map", 1, &TripodControllerNodelet::onMap, this);
-    watchdog_ = nh.createWallTimer(ros::WallDuration(0.05), &TripodControllerNodelet::onWatchdog, this);
+    watchdog_ = nh.createWallTimer(ros::WallDuration(0.005), &TripodControllerNodelet::onWatchdog, this);
     NODELET_INFO("TripodControllerNodelet: %d legs, T_sw %.2f s, h_z %.2f m, CBC solver %s, plan deadline %.2f s",
                  robot_.numLegs(), params_.controller.gait.swing_duration, params_.controller.swing.step_height,
                  params_.controller.cbc.solver.c_str(), params_.plan_deadline);
@@ -182,15 +182,26 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   }
 
   // ---- the lockstep tick ---------------------------------------------------------------------------
-  void tryTick() {
+  /// Runs the tick of the newest joint state once everything of that stamp is in. A missing IMU or odometry
+  /// message must not stall the lockstep: after node/sync_wait (wall) the tick runs without it, and the stale
+  /// check decides (damping stance when the estimate is too old).
+  void tryTick(bool force = false) {
     if (!js_ || !fc_) return;
     const ros::Time stamp = js_->header.stamp;
     if (fc_->header.stamp != stamp || (have_tick_ && fc_->tick <= last_tick_)) return;
-    if (params_.wait_for_imu && (!imu_ || imu_->header.stamp != stamp)) return;
     const uint64_t tick = fc_->tick;
+    bool missing = params_.wait_for_imu && (!imu_ || imu_->header.stamp != stamp);
     if (params_.odom_period_ticks > 0 && tick % static_cast<uint64_t>(params_.odom_period_ticks) == 0 &&
         (!odom_ || odom_->header.stamp != stamp))
+      missing = true;
+    if (missing && !force) {
+      if (!pending_) {
+        pending_ = true;
+        pending_since_ = ros::WallTime::now();
+      }
       return;
+    }
+    pending_ = false;
     have_tick_ = true;
     last_tick_ = tick;
     now_ = stamp.toSec();
@@ -276,6 +287,13 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   void onWatchdog(const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!js_) return;
+    if (pending_ && (ros::WallTime::now() - pending_since_).toSec() > params_.sync_wait) {
+      ++forced_ticks_;
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: IMU/odometry of tick %lu missing after %.3f s: running it "
+                            "without (%lu so far)", static_cast<unsigned long>(fc_ ? fc_->tick : 0), params_.sync_wait,
+                            static_cast<unsigned long>(forced_ticks_));
+      tryTick(true);
+    }
     const bool stale = (ros::WallTime::now() - last_js_wall_).toSec() > params_.joint_state_timeout;
     if (stale && !js_stale_) {
       NODELET_ERROR("TripodControllerNodelet: no /joint_states for %.2f s (wall): damping stance",
@@ -439,7 +457,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   hexapod_perception::ElevationMap::ConstPtr map_;
   VelocityCommand cmd_;
   ros::WallTime last_js_wall_;
-  bool js_stale_ = false, have_tick_ = false, initialised_ = false;
+  bool js_stale_ = false, have_tick_ = false, initialised_ = false, pending_ = false;
+  ros::WallTime pending_since_;
+  uint64_t forced_ticks_ = 0;
   uint64_t last_tick_ = 0;
   double now_ = 0.0, next_gait_state_ = 0.0, next_marker_ = 0.0, request_stamp_ = -1e9;
   unsigned request_step_ = 0, plans_late_ = 0, plans_ignored_ = 0;

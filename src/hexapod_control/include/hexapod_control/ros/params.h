@@ -24,6 +24,7 @@ struct NodeParams {
   double joint_state_timeout = 0.5;
   bool wait_for_imu = true;
   int odom_period_ticks = 5;
+  double sync_wait = 0.02;
   double plan_deadline = 0.15;
   double max_adjustment = 0.0;
   bool use_elevation_map = true;
@@ -131,6 +132,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   p.joint_state_timeout = num(pnh, "node/joint_state_timeout", p.joint_state_timeout, 1e-3, 60.0);
   p.wait_for_imu = read(pnh, "node/wait_for_imu", p.wait_for_imu);
   p.odom_period_ticks = static_cast<int>(num(pnh, "node/odom_period_ticks", p.odom_period_ticks, 0, 1000));
+  p.sync_wait = num(pnh, "node/sync_wait", p.sync_wait, 1e-3, 10.0);
   p.plan_deadline = num(pnh, "node/plan_deadline", p.plan_deadline, 0.0, 10.0);
   p.max_adjustment = num(pnh, "node/max_adjustment", p.max_adjustment, -1.0, 1.0);
   p.use_elevation_map = read(pnh, "node/use_elevation_map", p.use_elevation_map);

@@ -1,0 +1,198 @@
+// rostest: bad inputs to TripodControllerNodelet, driven by a scripted lockstep "simulator" in this test.
+#include "hexapod_control/leg_kinematics.h"
+
+#include <hexapod_control/GaitState.h>
+#include <hexapod_description/FootContactArray.h>
+#include <hexapod_description/JointCommand.h>
+#include <hexapod_description/robot_description.h>
+
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
+
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+
+namespace {
+
+class FakeSim {
+ public:
+  explicit FakeSim(ros::NodeHandle& nh) {
+    const std::string dir = ros::package::getPath("hexapod_description");
+    robot_ = hexapod_description::loadRobotDescription(dir + "/urdf/hexapod.urdf", dir + "/config/robot.yaml");
+    q_.resize(robot_.numJoints());
+    for (int i = 0; i < robot_.numLegs(); ++i) {
+      hexapod_control::LegKinematics k(robot_.legs[i]);
+      Eigen::Vector3d q;
+      k.inverse(Eigen::Vector3d(0.24 * std::cos(k.mountYaw()), 0.24 * std::sin(k.mountYaw()), -0.23), q);
+      for (int j = 0; j < 3; ++j) q_[3 * i + j] = q[j];
+    }
+    clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    js_ = nh.advertise<sensor_msgs::JointState>("/joint_states", 10);
+    fc_ = nh.advertise<hexapod_description::FootContactArray>("/foot_contacts", 10);
+    imu_ = nh.advertise<sensor_msgs::Imu>("/imu/data", 10);
+    odom_ = nh.advertise<nav_msgs::Odometry>("/ground_truth/odom", 10);
+    cmd_vel_ = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
+    cmd_sub_ = nh.subscribe("/joint_command", 100, &FakeSim::onCommand, this);
+    gait_sub_ = nh.subscribe("/gait_state", 100, &FakeSim::onGait, this);
+  }
+
+  bool connected() const {
+    return js_.getNumSubscribers() > 0 && fc_.getNumSubscribers() > 0 && imu_.getNumSubscribers() > 0 &&
+           odom_.getNumSubscribers() > 0 && cmd_sub_.getNumPublishers() > 0 && cmd_vel_.getNumSubscribers() > 0;
+  }
+
+  /// Publishes tick k (odom only when `with_odom`), waits for the answer. Returns false on timeout.
+  bool tick(bool with_odom, double wall_timeout = 2.0) {
+    const ros::Time stamp(tick_ * 0.001 + 1.0);
+    rosgraph_msgs::Clock c;
+    c.clock = stamp;
+    clock_.publish(c);
+    sensor_msgs::JointState js;
+    js.header.stamp = stamp;
+    js.name = robot_.jointNames();
+    js.position.assign(q_.begin(), q_.end());
+    js.velocity.assign(q_.size(), 0.0);
+    js_.publish(js);
+    hexapod_description::FootContactArray fc;
+    fc.header.stamp = stamp;
+    fc.header.frame_id = "odom";
+    fc.tick = tick_;
+    for (const auto& leg : robot_.legs) {
+      hexapod_description::FootContact f;
+      f.foot = leg.foot_link;
+      f.in_contact = true;
+      f.normal_force = 38.0;
+      f.normal.z = 1.0;
+      fc.contacts.push_back(f);
+    }
+    fc_.publish(fc);
+    sensor_msgs::Imu imu;
+    imu.header.stamp = stamp;
+    imu.orientation.w = 1.0;
+    imu_.publish(imu);
+    if (with_odom && tick_ % 5 == 0) {
+      nav_msgs::Odometry o;
+      o.header.stamp = stamp;
+      o.header.frame_id = "odom";
+      o.child_frame_id = "base_link";
+      o.pose.pose.position.z = 0.25;
+      o.pose.pose.orientation.w = 1.0;
+      odom_.publish(o);
+    }
+    std::unique_lock<std::mutex> l(m_);
+    const bool ok = cv_.wait_for(l, std::chrono::duration<double>(wall_timeout),
+                                 [&] { return last_.tick == tick_ && have_; });
+    ++tick_;
+    return ok;
+  }
+  hexapod_description::JointCommand last() {
+    std::lock_guard<std::mutex> l(m_);
+    return last_;
+  }
+  uint8_t mode() {
+    std::lock_guard<std::mutex> l(m_);
+    return mode_;
+  }
+  void sendCmdVel(double vx) {
+    geometry_msgs::Twist t;
+    t.linear.x = vx;
+    cmd_vel_.publish(t);
+  }
+  uint64_t ticks() const { return tick_; }
+  int commandsAfter(uint64_t t) {
+    std::lock_guard<std::mutex> l(m_);
+    return static_cast<int>(count_) - static_cast<int>(t);
+  }
+  double lastKpMax() {
+    std::lock_guard<std::mutex> l(m_);
+    double k = 0;
+    for (double v : last_.kp) k = std::max(k, v);
+    return k;
+  }
+
+ private:
+  void onCommand(const hexapod_description::JointCommand::ConstPtr& c) {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      last_ = *c;
+      have_ = true;
+      ++count_;
+    }
+    cv_.notify_all();
+  }
+  void onGait(const hexapod_control::GaitState::ConstPtr& g) {
+    std::lock_guard<std::mutex> l(m_);
+    mode_ = g->mode;
+  }
+  hexapod_description::RobotDescription robot_;
+  std::vector<double> q_;
+  ros::Publisher clock_, js_, fc_, imu_, odom_, cmd_vel_;
+  ros::Subscriber cmd_sub_, gait_sub_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  hexapod_description::JointCommand last_;
+  bool have_ = false;
+  uint8_t mode_ = 255;
+  uint64_t tick_ = 0, count_ = 0;
+};
+
+FakeSim* sim = nullptr;
+
+}  // namespace
+
+TEST(ControlBadInput, AnswersEveryTickAndStands) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (!sim->connected() && ros::WallTime::now() < end) ros::WallDuration(0.05).sleep();
+  ASSERT_TRUE(sim->connected());
+  ros::WallDuration(0.5).sleep();
+  // the first ticks may come before every subscription is up; from then on each one is answered
+  for (int k = 0; k < 20; ++k) sim->tick(true, 0.5);
+  for (int k = 0; k < 500; ++k) ASSERT_TRUE(sim->tick(true)) << "tick " << sim->ticks();
+  EXPECT_GT(sim->lastKpMax(), 0.0);
+  const auto c = sim->last();
+  for (double e : c.effort) EXPECT_TRUE(std::isfinite(e));
+  EXPECT_EQ(c.name.size(), 18u);
+}
+
+TEST(ControlBadInput, StaleOdometryGivesDampingThenRecovers) {
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(sim->tick(false));  // 0.2 s sim without odometry (> 0.1 s timeout)
+  EXPECT_EQ(sim->lastKpMax(), 0.0);  // damping stance: kp = 0, kd > 0
+  for (double kd : sim->last().kd) EXPECT_GT(kd, 0.0);
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim->tick(true));
+  EXPECT_GT(sim->lastKpMax(), 0.0);  // back: standing up again
+}
+
+TEST(ControlBadInput, NanCmdVelIsRejected) {
+  for (int k = 0; k < 2100; ++k) ASSERT_TRUE(sim->tick(true));  // finish the stand-up
+  EXPECT_EQ(sim->mode(), 2u);
+  sim->sendCmdVel(std::numeric_limits<double>::quiet_NaN());
+  ros::WallDuration(0.2).sleep();
+  for (int k = 0; k < 300; ++k) ASSERT_TRUE(sim->tick(true));
+  EXPECT_EQ(sim->mode(), 2u);  // still standing: the NaN command became zero
+  for (double p : sim->last().position) EXPECT_TRUE(std::isfinite(p));
+}
+
+TEST(ControlBadInput, StoppedJointStatesGiveADampingCommand) {
+  ros::WallDuration(1.0).sleep();  // > joint_state_timeout (0.5 s wall) without /joint_states
+  EXPECT_EQ(sim->lastKpMax(), 0.0);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "control_bad_input_rostest");
+  ros::NodeHandle nh;
+  FakeSim s(nh);
+  sim = &s;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  return rc;
+}
