@@ -35,8 +35,8 @@ add_library(${PROJECT_NAME}_core
   src/solvers.cpp
   src/synthetic_terrain.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-# libnlopt-cxx-dev ships two CMake packages named NLopt (C and C++ targets); nlopt.hpp is header-only
-# over the C API, so either target works. Prefer the C++ one when it is the one found.
+# libnlopt-cxx-dev ships two CMake packages named NLopt (targets NLopt::nlopt and NLopt::nlopt_cxx);
+# both libraries export the C API used here (nlopt.h), so link whichever was found.
 if(TARGET NLopt::nlopt_cxx)
   target_link_libraries(${PROJECT_NAME}_core PRIVATE NLopt::nlopt_cxx)
 else()

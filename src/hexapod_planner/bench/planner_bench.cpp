@@ -169,6 +169,13 @@ int main(int argc, char** argv) {
   for (const Method& m : methods) {
     double gap, rate;
     stats(m, &gap, &rate);
+    int within1 = 0, within5 = 0;
+    for (std::size_t k = 0; k < requests.size(); ++k) {
+      within1 += m.cost[k] <= best[k] * 1.01 + kOptimalTolerance;
+      within5 += m.cost[k] <= best[k] * 1.05 + kOptimalTolerance;
+    }
+    std::printf("INFO planner.%s within_1pct=%.4f within_5pct=%.4f\n", m.name.c_str(), double(within1) / requests.size(),
+                double(within5) / requests.size());
     if (m.name.rfind("grid.", 0) == 0) {
       std::printf("BENCH planner.%s median_us=%.2f gap=%.5f\n", m.name.c_str(), percentile(m.time_us, 0.5), gap);
       std::printf("INFO planner.%s p99_us=%.2f optimal_rate=%.4f\n", m.name.c_str(), percentile(m.time_us, 0.99), rate);

@@ -64,6 +64,7 @@ void FootholdOptimizerConfig::validate() const {
   if (!(std::isfinite(grid_step) && grid_step <= 0.1)) failRange("grid_step", grid_step, "(-inf, 0.1] m (<= 0: map resolution)");
   if (!(lm_residual_offset > 0.0 && lm_residual_offset <= 1.0))
     failRange("lm_residual_offset", lm_residual_offset, "(0, 1] m");
+  if (!(lbfgs_memory >= 1 && lbfgs_memory <= 100)) failRange("lbfgs_memory", lbfgs_memory, "[1, 100]");
   if (!(std::isfinite(seed_step) && seed_step <= 0.1)) failRange("seed_step", seed_step, "(-inf, 0.1] m (0: off, < 0: map resolution)");
   if (toString(solver) == "unknown") failRange("solver", static_cast<int>(solver), "a SolverType");
 }
@@ -129,10 +130,10 @@ double FootholdProblem::value(const double* h, double* gradient) const {
 
 std::unique_ptr<FootholdSolver> makeSolver(SolverType type) {
   switch (type) {
-    case SolverType::kLbfgs: return std::make_unique<detail::NloptSolver>(nlopt::LD_LBFGS);
-    case SolverType::kSlsqp: return std::make_unique<detail::NloptSolver>(nlopt::LD_SLSQP);
-    case SolverType::kMma: return std::make_unique<detail::NloptSolver>(nlopt::LD_MMA);
-    case SolverType::kCcsaq: return std::make_unique<detail::NloptSolver>(nlopt::LD_CCSAQ);
+    case SolverType::kLbfgs: return std::make_unique<detail::NloptSolver>(NLOPT_LD_LBFGS);
+    case SolverType::kSlsqp: return std::make_unique<detail::NloptSolver>(NLOPT_LD_SLSQP);
+    case SolverType::kMma: return std::make_unique<detail::NloptSolver>(NLOPT_LD_MMA);
+    case SolverType::kCcsaq: return std::make_unique<detail::NloptSolver>(NLOPT_LD_CCSAQ);
     case SolverType::kLm: return std::make_unique<detail::LmSolver>();
     case SolverType::kGrid: return std::make_unique<detail::GridSolver>();
   }

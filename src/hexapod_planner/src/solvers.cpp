@@ -20,13 +20,18 @@ bool inBox(const FootholdProblem& p, const double* x) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------- NLopt
+NloptSolver::~NloptSolver() {
+  if (opt_) nlopt_destroy(opt_);
+}
+
 double NloptSolver::objective(unsigned n, const double* x, double* grad, void* data) {
   auto* self = static_cast<NloptSolver*>(data);
   const double f = self->problem_->value(x, grad);
   ++self->evaluations_;
   if (!std::isfinite(f)) {
     self->non_finite_ = true;
-    throw nlopt::forced_stop();
+    nlopt_force_stop(self->opt_);
+    return std::numeric_limits<double>::max();
   }
   // Track the best feasible point ourselves: whatever NLopt returns (roundoff, time limit), it is used.
   if (f < self->best_f_ && inBox(*self->problem_, x)) {
@@ -40,55 +45,58 @@ SolverOutcome NloptSolver::solve(const FootholdProblem& problem, const FootholdO
                                  Eigen::VectorXd& h) {
   const unsigned n = static_cast<unsigned>(problem.dimension());
   if (!opt_ || dimension_ != n) {
-    // Building an nlopt::opt costs more than a typical solve: once per dimension only.
-    opt_ = std::make_unique<nlopt::opt>(algorithm_, n);
-    opt_->set_min_objective(&NloptSolver::objective, this);
+    // Building an nlopt_opt costs more than a typical solve: once per dimension only.
+    if (opt_) nlopt_destroy(opt_);
+    opt_ = nlopt_create(algorithm_, n);
+    if (!opt_) return {FootholdStatus::kSolverFailed, "NLopt: nlopt_create failed", 0};
+    nlopt_set_min_objective(opt_, &NloptSolver::objective, this);
     dimension_ = n;
     x_.resize(n);
     lower_.resize(n);
     upper_.resize(n);
     best_x_.resize(n);
   }
-  opt_->set_xtol_abs(config.x_tolerance);
-  opt_->set_ftol_abs(config.f_tolerance);
-  opt_->set_maxeval(config.max_iterations);
-  opt_->set_maxtime(config.max_time);
+  // NLopt's default (0) LBFGS storage heuristic made a call cost ~0.4 ms in isolation (NLopt 2.7.1);
+  // an explicit size avoids it. Only LBFGS reads it.
+  nlopt_set_vector_storage(opt_, static_cast<unsigned>(config.lbfgs_memory));
+  nlopt_set_xtol_abs1(opt_, config.x_tolerance);
+  nlopt_set_ftol_abs(opt_, config.f_tolerance);
+  nlopt_set_maxeval(opt_, config.max_iterations);
+  nlopt_set_maxtime(opt_, config.max_time);
   for (unsigned k = 0; k < n; ++k) {
     x_[k] = h[k];
     lower_[k] = problem.lower()[k];
     upper_[k] = problem.upper()[k];
   }
-  opt_->set_lower_bounds(lower_);
-  opt_->set_upper_bounds(upper_);
+  nlopt_set_lower_bounds(opt_, lower_.data());
+  nlopt_set_upper_bounds(opt_, upper_.data());
   problem_ = &problem;
   best_f_ = std::numeric_limits<double>::infinity();
   evaluations_ = 0;
   non_finite_ = false;
 
-  SolverOutcome out;
   double f = 0.0;
-  try {
-    const nlopt::result res = opt_->optimize(x_, f);
-    switch (res) {
-      case nlopt::MAXEVAL_REACHED:
-        out = {FootholdStatus::kMaxIterations, "NLopt: evaluation limit reached (best point used)", 0};
-        break;
-      case nlopt::MAXTIME_REACHED:
-        out = {FootholdStatus::kMaxIterations, "NLopt: time limit reached (best point used)", 0};
-        break;
-      case nlopt::FTOL_REACHED: out = {FootholdStatus::kOk, "NLopt: converged (ftol)", 0}; break;
-      case nlopt::XTOL_REACHED: out = {FootholdStatus::kOk, "NLopt: converged (xtol)", 0}; break;
-      default: out = {FootholdStatus::kOk, "NLopt: converged", 0}; break;
-    }
-  } catch (const nlopt::roundoff_limited&) {
-    out = {FootholdStatus::kOk, "NLopt: converged (roundoff-limited, best point used)", 0};
-  } catch (const nlopt::forced_stop&) {
-    out = {FootholdStatus::kSolverFailed, non_finite_ ? "NLopt: non-finite objective" : "NLopt: forced stop", 0};
-  } catch (const std::exception&) {
-    out = {FootholdStatus::kSolverFailed, "NLopt: solver error", 0};
+  const nlopt_result res = nlopt_optimize(opt_, x_.data(), &f);
+  problem_ = nullptr;
+  SolverOutcome out;
+  switch (res) {
+    case NLOPT_MAXEVAL_REACHED:
+      out = {FootholdStatus::kMaxIterations, "NLopt: evaluation limit reached (best point used)", 0};
+      break;
+    case NLOPT_MAXTIME_REACHED:
+      out = {FootholdStatus::kMaxIterations, "NLopt: time limit reached (best point used)", 0};
+      break;
+    case NLOPT_SUCCESS:
+    case NLOPT_STOPVAL_REACHED: out = {FootholdStatus::kOk, "NLopt: converged", 0}; break;
+    case NLOPT_FTOL_REACHED: out = {FootholdStatus::kOk, "NLopt: converged (ftol)", 0}; break;
+    case NLOPT_XTOL_REACHED: out = {FootholdStatus::kOk, "NLopt: converged (xtol)", 0}; break;
+    case NLOPT_ROUNDOFF_LIMITED: out = {FootholdStatus::kOk, "NLopt: converged (roundoff-limited, best point used)", 0}; break;
+    case NLOPT_FORCED_STOP:
+      out = {FootholdStatus::kSolverFailed, non_finite_ ? "NLopt: non-finite objective" : "NLopt: forced stop", 0};
+      break;
+    default: out = {FootholdStatus::kSolverFailed, "NLopt: solver error", 0}; break;
   }
   out.iterations = evaluations_;
-  problem_ = nullptr;
   if (out.status == FootholdStatus::kSolverFailed) return out;
   if (!std::isfinite(best_f_)) return {FootholdStatus::kSolverFailed, "NLopt: no feasible evaluation", evaluations_};
   for (unsigned k = 0; k < n; ++k) h[k] = best_x_[k];

@@ -5,7 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <nlopt.hpp>
+#include <nlopt.h>
 
 #include <chrono>
 #include <memory>
@@ -14,17 +14,22 @@
 namespace hexapod_planner {
 namespace detail {
 
-/// NLopt gradient-based algorithm with box bounds. The nlopt::opt object is built once per dimension.
+/// NLopt gradient-based algorithm with box bounds, through NLopt's C API: the C++ wrapper reports
+/// NLOPT_ROUNDOFF_LIMITED (LBFGS's usual exit) as an exception, and throwing cost ~10 us per solve here.
+/// The nlopt_opt object is built once per dimension.
 class NloptSolver : public FootholdSolver {
  public:
-  explicit NloptSolver(nlopt::algorithm algorithm) : algorithm_(algorithm) {}
+  explicit NloptSolver(nlopt_algorithm algorithm) : algorithm_(algorithm) {}
+  ~NloptSolver() override;
+  NloptSolver(const NloptSolver&) = delete;
+  NloptSolver& operator=(const NloptSolver&) = delete;
   SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
                       Eigen::VectorXd& h) override;
 
  private:
   static double objective(unsigned n, const double* x, double* grad, void* data);
-  nlopt::algorithm algorithm_;
-  std::unique_ptr<nlopt::opt> opt_;
+  nlopt_algorithm algorithm_;
+  nlopt_opt opt_ = nullptr;
   unsigned dimension_ = 0;
   std::vector<double> x_, lower_, upper_, best_x_;
   const FootholdProblem* problem_ = nullptr;

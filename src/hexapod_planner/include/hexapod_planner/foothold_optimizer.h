@@ -72,6 +72,9 @@ struct FootholdOptimizerConfig {
   /// LM residual offset c [m]: the terrain residual is r_i = sqrt(alpha (J(h_i) + c)), which keeps its
   /// Jacobian bounded where J = 0 (c only adds a constant to f). Allowed (0, 1].
   double lm_residual_offset = 1e-3;
+  /// Number of stored gradient pairs of LD_LBFGS, allowed [1, 100]. Set explicitly: NLopt's default
+  /// heuristic cost ~0.4 ms per call.
+  int lbfgs_memory = 10;
   /// Globalisation of the continuous solvers: also search the box on a lattice of this step [m] (exact,
   /// separable, see the "grid" solver) and, if its best point beats the local optimum found from h_pre,
   /// polish from there too. Catches the other side of an edge, which a local solver started at h_pre

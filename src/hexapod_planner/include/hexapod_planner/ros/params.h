@@ -66,6 +66,7 @@ inline PlannerParams loadPlannerParams(const ros::NodeHandle& pnh) {
   o.grid_step = read(pnh, "grid_step", o.grid_step);
   o.seed_step = read(pnh, "seed_step", o.seed_step);
   o.lm_residual_offset = read(pnh, "lm_residual_offset", o.lm_residual_offset);
+  o.lbfgs_memory = read(pnh, "lbfgs_memory", o.lbfgs_memory);
   p.map_timeout = read(pnh, "map_timeout", p.map_timeout);
   p.costmap_scale = read(pnh, "costmap_scale", p.costmap_scale);
   p.edge_marker_threshold = read(pnh, "edge_marker_threshold", p.edge_marker_threshold);
