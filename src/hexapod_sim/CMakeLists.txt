@@ -28,11 +28,11 @@ catkin_package(
 
 # ROS-free core: URDF -> btMultiBody, actuators, terrain, contacts, IMU, depth camera.
 add_library(${PROJECT_NAME}_core src/simulator.cpp src/terrain.cpp src/depth_camera.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS}
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${hexapod_description_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   )
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(${PROJECT_NAME}_core PRIVATE BT_USE_DOUBLE_PRECISION)
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${catkin_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${hexapod_description_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp
   PRIVATE ${BULLET_LIBRARIES} embree)
 
 # ROS node
