@@ -103,6 +103,10 @@ if(HEXAPOD_HAVE_SIM)
   target_compile_definitions(hexapod_control_bench PRIVATE HEXAPOD_HAVE_SIM)
 endif()
 install(TARGETS hexapod_control_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(hexapod_control_lockstep_probe tools/lockstep_probe.cpp)
+target_include_directories(hexapod_control_lockstep_probe PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(hexapod_control_lockstep_probe ${catkin_LIBRARIES})
+install(TARGETS hexapod_control_lockstep_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

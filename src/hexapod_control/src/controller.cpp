@@ -101,13 +101,10 @@ Eigen::Vector3d Controller::stancePlane() const {
     if (l.mode == LegMode::kStance) pts.push_back(l.target);
   if (pts.empty())
     for (const auto& l : legs_) pts.push_back(l.target);
-  Eigen::Vector3d plane = FootholdPreplanner::fitPlane(pts);
-  if (!config_.fit_stance_plane_tilt) {
-    double z = 0;
-    for (const auto& p : pts) z += p.z();
-    plane = Eigen::Vector3d(z / static_cast<double>(pts.size()), 0.0, 0.0);
-  }
-  return plane;
+  if (config_.fit_stance_plane_tilt) return FootholdPreplanner::fitPlane(pts);
+  double z = 0;
+  for (const auto& p : pts) z += p.z();
+  return Eigen::Vector3d(z / static_cast<double>(pts.size()), 0.0, 0.0);
 }
 
 Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
