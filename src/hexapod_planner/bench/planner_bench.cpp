@@ -6,6 +6,12 @@
 // Map: 100 x 50 cells of 2 cm with the paper's irregular strips (0.2 m wide, 0.12 m high, Section 6);
 // edge layer = max |height difference| to the 8 neighbours. Problems: random tripods (nominal stance of
 // the launch convention, random body position, yaw +-0.3 rad, random group), every box inside the map.
+// Methods: each continuous solver purely local from h_pre (seed off) and "<solver>_seeded" with the
+// default seeding, the lattice search at 2 cm and 1 cm, "default" (FootholdOptimizerConfig{}) and "fast"
+// (the default with one seed candidate, INFO only).
+// Usage: hexapod_planner_bench [problems=10000]. Exploration knobs (environment, not used by make bench):
+// BENCH_SIGMA (cells), BENCH_MAX_YAW (rad), BENCH_SEED (seed_step of the defaults / _seeded),
+// BENCH_CANDIDATES, BENCH_SEEDED_CANDIDATES, BENCH_MARGIN, BENCH_XTOL, BENCH_FTOL.
 #include "hexapod_planner/foothold_optimizer.h"
 #include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/synthetic_terrain.h"
@@ -68,6 +74,8 @@ int main(int argc, char** argv) {
   const NdciCostmap costmap(edge, ndci);
   FootholdOptimizerConfig defaults;
   if (std::getenv("BENCH_XTOL")) defaults.x_tolerance = std::atof(std::getenv("BENCH_XTOL"));
+  if (std::getenv("BENCH_CANDIDATES")) defaults.seed_candidates = std::atoi(std::getenv("BENCH_CANDIDATES"));
+  if (std::getenv("BENCH_MARGIN")) defaults.seed_margin = std::atof(std::getenv("BENCH_MARGIN"));
   if (std::getenv("BENCH_FTOL")) defaults.f_tolerance = std::atof(std::getenv("BENCH_FTOL"));
 
   // ------------------------------------------------------------------ one J + grad J query
@@ -122,6 +130,7 @@ int main(int argc, char** argv) {
     Method seeded{toString(t) + "_seeded", defaults, {}, {}, {}};  // + the default lattice seed
     seeded.config.solver = t;
     if (seeded.config.seed_step == 0.0) seeded.config.seed_step = 0.04;
+    if (std::getenv("BENCH_SEEDED_CANDIDATES")) seeded.config.seed_candidates = std::atoi(std::getenv("BENCH_SEEDED_CANDIDATES"));
     if (std::getenv("BENCH_SEED")) seeded.config.seed_step = std::atof(std::getenv("BENCH_SEED"));  // + lattice seed
     methods.push_back(seeded);
   }
@@ -133,6 +142,9 @@ int main(int argc, char** argv) {
   grid_1cm.config.solver = SolverType::kGrid;
   grid_1cm.config.grid_step = 0.01;
   methods.push_back(grid_1cm);
+  Method fast{"fast", defaults, {}, {}, {}};  // the default with a single seed candidate
+  fast.config.seed_candidates = 1;
+  methods.push_back(fast);
   Method def{"default", defaults, {}, {}, {}};
   methods.push_back(def);
 
@@ -179,6 +191,9 @@ int main(int argc, char** argv) {
     if (m.name.rfind("grid.", 0) == 0) {
       std::printf("BENCH planner.%s median_us=%.2f gap=%.5f\n", m.name.c_str(), percentile(m.time_us, 0.5), gap);
       std::printf("INFO planner.%s p99_us=%.2f optimal_rate=%.4f\n", m.name.c_str(), percentile(m.time_us, 0.99), rate);
+    } else if (m.name == "fast") {
+      std::printf("INFO planner.solve.fast (default with seed_candidates 1) median_us=%.2f p99_us=%.2f gap=%.5f optimal_rate=%.4f\n",
+                  percentile(m.time_us, 0.5), percentile(m.time_us, 0.99), gap, rate);
     } else {
       std::printf("BENCH planner.solve.%s median_us=%.2f p99_us=%.2f gap=%.5f optimal_rate=%.4f\n", m.name.c_str(),
                   percentile(m.time_us, 0.5), percentile(m.time_us, 0.99), gap, rate);
@@ -204,9 +219,9 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("BENCH planner.edge_feet before=%.4f after=%.4f\n", double(before) / total, double(after) / total);
-  std::printf("INFO default solver = %s (seed_step %.3f); %d problems, %d with a foot where J > 0 (default: median %.2f us, "
+  std::printf("INFO default solver = %s (seed_step %.3f, seed_candidates %d); %d problems, %d with a foot where J > 0 (default: median %.2f us, "
               "p99 %.2f us on those); mean best objective %.6f; edge threshold J > %.3f m; failures %d\n",
-              toString(defaults.solver).c_str(), defaults.seed_step, problems, moving, percentile(moving_us, 0.5),
+              toString(defaults.solver).c_str(), defaults.seed_step, defaults.seed_candidates, problems, moving, percentile(moving_us, 0.5),
               percentile(moving_us, 0.99), best_sum / requests.size(), kEdgeThreshold, failures);
   return 0;
 }

@@ -64,6 +64,8 @@ void FootholdOptimizerConfig::validate() const {
   if (!(std::isfinite(grid_step) && grid_step <= 0.1)) failRange("grid_step", grid_step, "(-inf, 0.1] m (<= 0: map resolution)");
   if (!(lm_residual_offset > 0.0 && lm_residual_offset <= 1.0))
     failRange("lm_residual_offset", lm_residual_offset, "(0, 1] m");
+  if (!(seed_margin >= 0.0 && seed_margin <= 10.0)) failRange("seed_margin", seed_margin, "[0, 10] m");
+  if (!(seed_candidates >= 1 && seed_candidates <= 50)) failRange("seed_candidates", seed_candidates, "[1, 50]");
   if (!(lbfgs_memory >= 1 && lbfgs_memory <= 100)) failRange("lbfgs_memory", lbfgs_memory, "[1, 100]");
   if (!(std::isfinite(seed_step) && seed_step <= 0.1)) failRange("seed_step", seed_step, "(-inf, 0.1] m (0: off, < 0: map resolution)");
   if (toString(solver) == "unknown") failRange("solver", static_cast<int>(solver), "a SolverType");
@@ -143,7 +145,7 @@ std::unique_ptr<FootholdSolver> makeSolver(SolverType type) {
 FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerConfig& config)
     : config_(config), seed_config_(config), solver_((config.validate(), makeSolver(config.solver))) {
   if (config_.solver != SolverType::kGrid && config_.seed_step != 0.0) {
-    seed_solver_ = makeSolver(SolverType::kGrid);
+    seed_solver_ = std::make_unique<detail::GridSolver>();
     seed_config_.grid_step = config_.seed_step;  // < 0: the grid solver uses the map resolution
   }
 }
@@ -208,15 +210,32 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
         seed_config.grid_step = std::min(step, lim);
         const SolverOutcome seeded = seed_solver_->solve(problem, seed_config, seed);
         outcome.iterations += seeded.iterations;
-        if (seeded.status == FootholdStatus::kOk && problem.value(seed) < f_local) {
-          // The lattice found a better basin: polish from its best point, keep whichever is better.
-          Eigen::VectorXd polished = seed;
-          const SolverOutcome second = solver_->solve(problem, config_, polished);
-          outcome.iterations += second.iterations;
-          const bool usable = second.status == FootholdStatus::kOk || second.status == FootholdStatus::kMaxIterations;
-          h = usable && problem.value(polished) < problem.value(seed) ? polished : seed;
-          if (usable) outcome.text = second.text;
-          if (second.status == FootholdStatus::kMaxIterations) outcome.status = second.status;
+        if (seeded.status == FootholdStatus::kOk) {
+          // One candidate: polish from the lattice optimum only if it beats the local optimum (another
+          // basin). Several: polish from each of the best lattice sums; keep whichever point is best.
+          if (config_.seed_candidates > 1) {
+            seed_solver_->candidates(problem, config_.seed_candidates, seeds_);
+          } else {
+            seeds_.clear();
+            if (problem.value(seed) < f_local) seeds_.push_back(seed);
+          }
+          double f_best = f_local;
+          for (const Eigen::VectorXd& start : seeds_) {
+            // A lattice point much worse than the best point so far is unlikely to sit in a better basin.
+            if (config_.seed_candidates > 1 && problem.value(start) > f_best + config_.seed_margin) continue;
+            Eigen::VectorXd polished = start;
+            const SolverOutcome second = solver_->solve(problem, config_, polished);
+            outcome.iterations += second.iterations;
+            const bool usable = second.status == FootholdStatus::kOk || second.status == FootholdStatus::kMaxIterations;
+            const Eigen::VectorXd& candidate = usable && problem.value(polished) < problem.value(start) ? polished : start;
+            const double f_candidate = problem.value(candidate);
+            if (f_candidate < f_best) {
+              f_best = f_candidate;
+              h = candidate;
+              if (usable) outcome.text = second.text;
+              if (second.status == FootholdStatus::kMaxIterations) outcome.status = second.status;
+            }
+          }
         }
       }
     } catch (const std::exception&) {

@@ -261,27 +261,35 @@ SolverOutcome GridSolver::solve(const FootholdProblem& problem, const FootholdOp
     }
     level_side = new_side;
   }
-  // Final: subtract the coupling of the summed offset and pick the best lattice sum.
+  // Final: subtract the coupling of the summed offset; keep every lattice sum's value for candidates().
   const int offset = feet * kk;
-  double best = std::numeric_limits<double>::infinity();
-  int best_a = offset, best_b = offset;
   const std::vector<double>& last = levels_[feet - 1];
+  final_.resize(static_cast<std::size_t>(level_side) * level_side);
+  std::size_t best_index = 0;
   for (int sa = 0; sa < level_side; ++sa) {
     const double sx = (sa - offset) * step;
     for (int sb = 0; sb < level_side; ++sb) {
       const double sy = (sb - offset) * step;
-      const double v = last[static_cast<std::size_t>(sa) * level_side + sb] - gamma * (sx * sx + sy * sy);
-      if (v < best) {
-        best = v;
-        best_a = sa;
-        best_b = sb;
-      }
+      const std::size_t idx = static_cast<std::size_t>(sa) * level_side + sb;
+      final_[idx] = last[idx] - gamma * (sx * sx + sy * sy);
+      if (final_[idx] < final_[best_index]) best_index = idx;
     }
   }
-  if (!std::isfinite(best)) return {FootholdStatus::kSolverFailed, "grid: non-finite objective", feet * side * side};
-  // Backtrack: find each foot's offset that realises the stored minimum (recomputed bit-identically).
-  int sa = best_a, sb = best_b;
-  for (int i = feet - 1; i >= 1; --i) {
+  side_ = side;
+  kk_ = kk;
+  step_ = step;
+  level_side_ = level_side;
+  if (!std::isfinite(final_[best_index])) return {FootholdStatus::kSolverFailed, "grid: non-finite objective", feet * side * side};
+  if (!backtrack(problem, static_cast<int>(best_index) / level_side, static_cast<int>(best_index) % level_side, h)) {
+    return {FootholdStatus::kSolverFailed, "grid: backtracking failed", feet * side * side};
+  }
+  return {FootholdStatus::kOk, "grid: exhaustive lattice search", feet * side * side};
+}
+
+bool GridSolver::backtrack(const FootholdProblem& problem, int sa, int sb, Eigen::VectorXd& h) const {
+  // Find each foot's offset that realises the stored minimum (recomputed bit-identically).
+  const int side = side_, kk = kk_;
+  for (int i = problem.feet() - 1; i >= 1; --i) {
     const int prev_side = side + (i - 1) * (side - 1);
     const std::vector<double>& prev = levels_[i - 1];
     const double target = levels_[i][static_cast<std::size_t>(sa) * (prev_side + side - 1) + sb];
@@ -292,19 +300,38 @@ SolverOutcome GridSolver::solve(const FootholdProblem& problem, const FootholdOp
         const int rb = sb - q;
         if (ra < 0 || rb < 0 || ra >= prev_side || rb >= prev_side) continue;
         if (prev[static_cast<std::size_t>(ra) * prev_side + rb] + cost_[i][p * side + q] == target) {
-          h[2 * i] = problem.hPre()[2 * i] + (p - kk) * step;
-          h[2 * i + 1] = problem.hPre()[2 * i + 1] + (q - kk) * step;
+          h[2 * i] = problem.hPre()[2 * i] + (p - kk) * step_;
+          h[2 * i + 1] = problem.hPre()[2 * i + 1] + (q - kk) * step_;
           sa = ra;
           sb = rb;
           found = true;
         }
       }
     }
-    if (!found) return {FootholdStatus::kSolverFailed, "grid: backtracking failed", feet * side * side};
+    if (!found) return false;
   }
-  h[0] = problem.hPre()[0] + (sa - kk) * step;
-  h[1] = problem.hPre()[1] + (sb - kk) * step;
-  return {FootholdStatus::kOk, "grid: exhaustive lattice search", feet * side * side};
+  h[0] = problem.hPre()[0] + (sa - kk) * step_;
+  h[1] = problem.hPre()[1] + (sb - kk) * step_;
+  return true;
+}
+
+int GridSolver::candidates(const FootholdProblem& problem, int k, std::vector<Eigen::VectorXd>& out) {
+  // The k best lattice sums S (distinct group shifts), each with its best per-foot split.
+  order_.resize(final_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
+  const int count = std::min<int>(k, static_cast<int>(order_.size()));
+  std::partial_sort(order_.begin(), order_.begin() + count, order_.end(),
+                    [this](int a, int b) { return final_[a] < final_[b]; });
+  out.resize(count);
+  int found = 0;
+  for (int c = 0; c < count; ++c) {
+    out[found] = problem.hPre();
+    if (std::isfinite(final_[order_[c]]) &&
+        backtrack(problem, order_[c] / level_side_, order_[c] % level_side_, out[found]))
+      ++found;
+  }
+  out.resize(found);
+  return found;
 }
 
 }  // namespace detail

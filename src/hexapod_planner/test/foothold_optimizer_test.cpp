@@ -194,7 +194,8 @@ TEST(FootholdOptimizer, MovesAFootOffASingleEdgeInTheExpectedDirection) {
       const double dx = res.footholds[0].x() - feet[0].x();
       EXPECT_GT(dx * offset, 0.0) << toString(type) << " offset " << offset << " dx " << dx;
       EXPECT_GE(std::abs(dx), 0.02) << toString(type) << " offset " << offset;
-      EXPECT_NEAR(res.footholds[0].y(), 0.5, 1e-6) << toString(type);
+      // Along the edge nothing pulls but the quadratic: back to y_pre within the solvers' step tolerance.
+      EXPECT_NEAR(res.footholds[0].y(), 0.5, FootholdOptimizerConfig().x_tolerance) << toString(type);
       const double j_after = map.evaluate(res.footholds[0].head<2>());
       EXPECT_LT(j_after, 0.1 * map.evaluate(feet[0].head<2>())) << toString(type);
       // z: top of the step above it, ground below.

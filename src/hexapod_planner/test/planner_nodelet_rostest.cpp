@@ -172,7 +172,7 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   }
   // Foot 0 leaves the edge towards the low side (-x) and ends on the ground (z = 0).
   EXPECT_LT(plan->footholds[0].x, request.preplanned[0].x - 0.02);
-  EXPECT_NEAR(plan->footholds[0].y, 0.0, 1e-6);
+  EXPECT_NEAR(plan->footholds[0].y, 0.0, params.optimizer.x_tolerance);
   EXPECT_NEAR(plan->footholds[0].z, 0.0, 1e-6);
   EXPECT_LT(plan->cost_after, 0.2 * plan->cost_before);
 

@@ -26,6 +26,10 @@
 
 namespace hexapod_planner {
 
+namespace detail {
+class GridSolver;
+}
+
 /// The available solvers (names as accepted by solverFromString()).
 enum class SolverType {
   kLbfgs,   ///< "lbfgs": NLopt LD_LBFGS (bounded low-storage BFGS)
@@ -82,6 +86,16 @@ struct FootholdOptimizerConfig {
   /// cells, a 3 x 3 lattice per foot at dh_lim = 0.06 m): in the benchmark it cut LBFGS's mean gap from
   /// 4 % to 1.8 % for ~2 us median (docs/planner.md); the map resolution (7 x 7) gains a little more for 2x the time.
   double seed_step = 0.04;
+  /// Starts taken from the seed lattice, allowed [1, 50]: 1 = polish from the lattice optimum only when
+  /// it beats the local optimum; k > 1 = polish from each of the k best lattice sums (distinct group
+  /// shifts) and keep the best point.
+  /// Default 2: in the benchmark 1 candidate gave 96.7 % optimal / 12 us median, 2 gave 99.0 % / ~30 us
+  /// (docs/planner.md, "Default").
+  int seed_candidates = 2;
+  /// With seed_candidates > 1, a candidate is polished only if its lattice value is below the best
+  /// objective so far plus this margin [m], allowed [0, 10]. Default 1 m = every candidate (a 0.01 m
+  /// margin halved the extra time but lost a third of the extra optimal solves).
+  double seed_margin = 1.0;
 
   /// Throws std::invalid_argument naming the parameter, its value and the allowed range.
   void validate() const;
@@ -194,7 +208,8 @@ class FootholdOptimizer {
   FootholdOptimizerConfig config_;
   FootholdOptimizerConfig seed_config_;  // config_ with grid_step = seed step
   std::unique_ptr<FootholdSolver> solver_;
-  std::unique_ptr<FootholdSolver> seed_solver_;  // lattice search for the global seed (null if disabled)
+  std::unique_ptr<detail::GridSolver> seed_solver_;  // lattice search for the global seed (null if disabled)
+  std::vector<Eigen::VectorXd> seeds_;
 };
 
 }  // namespace hexapod_planner
