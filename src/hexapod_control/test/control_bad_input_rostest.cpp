@@ -5,6 +5,8 @@
 #include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
 #include <hexapod_description/robot_description.h>
+#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_planner/FootholdRequest.h>
 
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
@@ -41,6 +43,46 @@ class FakeSim {
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
     cmd_sub_ = nh.subscribe("/joint_command", 100, &FakeSim::onCommand, this);
     gait_sub_ = nh.subscribe("/gait_state", 100, &FakeSim::onGait, this);
+    req_sub_ = nh.subscribe("/foothold_request", 10, &FakeSim::onRequest, this);
+    plan_pub_ = nh.advertise<hexapod_planner::FootholdPlan>("/foothold_plan", 10);
+  }
+  /// Ticks until a request newer than `after_step` arrived (false after max_ticks).
+  bool tickUntilRequest(unsigned after_step, int max_ticks, hexapod_planner::FootholdRequest& out) {
+    for (int k = 0; k < max_ticks; ++k) {
+      if (!tick(true)) return false;
+      for (int w = 0; w < 20; ++w) {
+        {
+          std::lock_guard<std::mutex> l(m_);
+          if (have_req_ && req_.step_id > after_step) {
+            out = req_;
+            return true;
+          }
+        }
+        ros::WallDuration(0.001).sleep();
+      }
+    }
+    return false;
+  }
+  void sendPlan(const hexapod_planner::FootholdRequest& r, double dx) {
+    hexapod_planner::FootholdPlan p;
+    p.header = r.header;
+    p.step_id = r.step_id;
+    p.swing_group = r.swing_group;
+    p.legs = r.legs;
+    p.preplanned = r.preplanned;
+    p.footholds = r.preplanned;
+    for (auto& f : p.footholds) f.x += dx;
+    p.status = hexapod_planner::FootholdPlan::STATUS_OK;
+    plan_pub_.publish(p);
+  }
+  bool planConnected() const { return plan_pub_.getNumSubscribers() > 0 && req_sub_.getNumPublishers() > 0; }
+  unsigned plannedSteps() {
+    std::lock_guard<std::mutex> l(m_);
+    return planned_;
+  }
+  unsigned blindSteps() {
+    std::lock_guard<std::mutex> l(m_);
+    return blind_;
   }
 
   bool connected() const {
@@ -130,11 +172,22 @@ class FakeSim {
   void onGait(const hexapod_control::GaitState::ConstPtr& g) {
     std::lock_guard<std::mutex> l(m_);
     mode_ = g->mode;
+    planned_ = g->planned_steps;
+    blind_ = g->blind_steps;
+  }
+  void onRequest(const hexapod_planner::FootholdRequest::ConstPtr& r) {
+    std::lock_guard<std::mutex> l(m_);
+    req_ = *r;
+    have_req_ = true;
   }
   hexapod_description::RobotDescription robot_;
   std::vector<double> q_;
   ros::Publisher clock_, js_, fc_, imu_, odom_, cmd_vel_;
-  ros::Subscriber cmd_sub_, gait_sub_;
+  ros::Subscriber cmd_sub_, gait_sub_, req_sub_;
+  ros::Publisher plan_pub_;
+  hexapod_planner::FootholdRequest req_;
+  bool have_req_ = false;
+  unsigned planned_ = 0, blind_ = 0;
   std::mutex m_;
   std::condition_variable cv_;
   hexapod_description::JointCommand last_;
@@ -177,6 +230,33 @@ TEST(ControlBadInput, NanCmdVelIsRejected) {
   for (int k = 0; k < 300; ++k) ASSERT_TRUE(sim->tick(true));
   EXPECT_EQ(sim->mode(), 2u);  // still standing: the NaN command became zero
   for (double p : sim->last().position) EXPECT_TRUE(std::isfinite(p));
+}
+
+TEST(ControlBadInput, PlansWithinTheDeadlineAreUsedLateOnesAreNot) {
+  ASSERT_TRUE(sim->planConnected());
+  sim->sendCmdVel(0.1);
+  ros::WallDuration(0.2).sleep();
+  hexapod_planner::FootholdRequest r;
+  ASSERT_TRUE(sim->tickUntilRequest(0, 500, r));
+  EXPECT_EQ(r.legs.size(), 3u);
+  EXPECT_NEAR(r.deadline, 0.15, 1e-12);
+  sim->sendPlan(r, 0.02);  // in time: sim time stands still until the next tick
+  ros::WallDuration(0.2).sleep();
+  for (int k = 0; k < 30; ++k) ASSERT_TRUE(sim->tick(true));
+  EXPECT_EQ(sim->plannedSteps(), 1u);
+  // the next step: answer only after 0.2 s of sim time (> the 0.15 s deadline)
+  hexapod_planner::FootholdRequest r2;
+  ASSERT_TRUE(sim->tickUntilRequest(r.step_id, 1000, r2));
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(sim->tick(true));
+  const unsigned blind_before = sim->blindSteps();
+  sim->sendPlan(r2, 0.02);
+  ros::WallDuration(0.2).sleep();
+  for (int k = 0; k < 30; ++k) ASSERT_TRUE(sim->tick(true));
+  EXPECT_EQ(sim->plannedSteps(), 1u);  // the late plan was ignored
+  EXPECT_GE(sim->blindSteps(), blind_before);
+  EXPECT_GE(sim->blindSteps(), 1u);
+  sim->sendCmdVel(0.0);
+  ros::WallDuration(0.1).sleep();
 }
 
 TEST(ControlBadInput, StoppedJointStatesGiveADampingCommand) {

@@ -54,6 +54,7 @@ TEST(Controller, StandsUpToTheNominalStance) {
 TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.0;
+  cfg.body.max_lead = 0.5;  // the measured body is held still here: keep the lead bound out of the way
   Controller c(hexapod_control::test::robot(), cfg);
   std::vector<hexapod_control::FootholdRequestData> reqs;
   c.setFootholdRequestCallback([&](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
@@ -85,8 +86,22 @@ TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
     EXPECT_NEAR(c.legs()[i].target.x(), plan[i / 2].x(), 1e-12);
   }
   // the planned target stays fixed for the swing (Eq. 3 no longer recomputes it)
+  const Eigen::Vector3d body_before = c.bodyTarget().position;
   for (int k = 0; k < 100; ++k) c.update(s, v, t += 0.001);
   for (int i : reqs[0].legs) EXPECT_NEAR(c.legs()[i].target.x(), plan[i / 2].x(), 1e-12);
+  // Eq. 12 (mean): by the end of the swing the body reference is shifted by the mean offset, 0.03 m, on top of
+  // the commanded motion (compared with a second controller that got no plan).
+  Controller blind(hexapod_control::test::robot(), cfg);
+  double tb = 0.0;
+  blind.update(s, VelocityCommand(), 0.0);
+  for (int k = 0; k < 105; ++k) blind.update(s, v, tb += 0.001);  // the same walking time as c
+  for (int k = 0; k < 300; ++k) {
+    c.update(s, v, t += 0.001);
+    blind.update(s, v, tb += 0.001);
+  }
+  EXPECT_NEAR(c.bodyTarget().position.x() - blind.bodyTarget().position.x(), 0.03, 1e-3);
+  EXPECT_NEAR(c.bodyTarget().position.y() - blind.bodyTarget().position.y(), 0.0, 1e-9);
+  EXPECT_GT(c.bodyTarget().position.x(), body_before.x());
 }
 
 TEST(Controller, DampingCommandsNoStiffness) {

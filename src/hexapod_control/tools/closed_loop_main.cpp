@@ -1,6 +1,6 @@
 // hexapod_closed_loop: runs one closed-loop scenario (Bullet + controller, no ROS) and prints metrics.
 //   hexapod_closed_loop [--scenario stand|walk|turn|side|strips] [--seed N] [--vx V] [--vy V] [--wz W]
-//                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--trace FILE]
+//                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--true-heights] [--trace FILE]
 #include "closed_loop_harness.h"
 
 #include <cstdio>
@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
     else if (a == "--hz") s.controller.swing.step_height = std::atof(next());
     else if (a == "--height") s.controller.body.body_height = std::atof(next());
     else if (a == "--no-wait") s.controller.gait.wait_for_touchdown = false;
+    else if (a == "--true-heights") {  // Eq. 3 heights from the true terrain (a perfect elevation map, no planner)
+      s.blind = false;
+      s.use_true_heights = true;
+    }
     else if (a == "--trace") trace = next();
     else if (a == "--description-dir") desc_dir = next();
     else if (a == "--terrain-dir") terrain_dir = next();

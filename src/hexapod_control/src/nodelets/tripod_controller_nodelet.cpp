@@ -347,8 +347,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     for (int i = 0; i < robot_.numLegs(); ++i) {
       const auto& l = controller_->legs()[i];
       g.contact.push_back(l.contact);
-      const bool sw = l.mode != Controller::LegMode::kStance;
-      g.swing.push_back(sw);
+      g.swing.push_back(l.scheduled_swing);
       if (l.scheduled_swing) {
         any_swing = true;
         phase = std::max(phase, l.swing_phase);
