@@ -62,6 +62,15 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(${PROJECT_NAME}_faults_rostest PRIVATE test ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_generate_messages_cpp)
+
+  # Simulator rostest: hexapod_sim (bullet_sim, loadTerrainFile/exportHeightGrid in hexapod_sim_core)
+  # is a test dependency only; the perception libraries do not depend on the simulator.
+  find_package(hexapod_sim REQUIRED)
+  add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/perception_sim.test test/perception_sim_rostest.cpp)
+  target_include_directories(${PROJECT_NAME}_sim_rostest PRIVATE ${hexapod_sim_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_sim_rostest ${hexapod_sim_LIBRARIES} ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_sim_rostest ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest(test/perception_sim_noise.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
 endif()
 
 add_executable(${PROJECT_NAME}_bench bench/perception_bench.cpp)

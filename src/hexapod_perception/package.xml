@@ -30,6 +30,8 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>hexapod_description</test_depend>
+  <test_depend>hexapod_sim</test_depend>
+  <test_depend>robot_state_publisher</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -18,6 +18,13 @@ cloud_filter:
   max_depth: 3.0        # [m]
   voxel_size: 0.0       # [m] PCL VoxelGrid; 0 = off (the carve merges points per voxel, cheaper: docs/perception.md)
 
+self_filter:            # remove the robot's own legs from the clouds (the head camera sees the front legs)
+  enabled: true
+  legs: [rf, rm, rr, lr, lm, lf]
+  chain: [_thigh, _shank, _foot]   # capsules thigh->shank->foot origins (TF from robot_state_publisher)
+  radius: 0.04          # [m] shank 0.015, thigh 0.025, foot 0.02 + margin
+  wait: 2.0             # [s] clouds are held (not fused) until the legs' TF exists, at most this long
+
 terrain_map:
   resolution: 0.02      # [m] voxel = grid cell (paper: 2 cm)
   prob_hit: 0.7

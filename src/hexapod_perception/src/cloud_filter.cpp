@@ -78,6 +78,33 @@ FilterCounts CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& map_T_
   Cloud& target = config_.voxel_size > 0.0 ? *transformed_ : out;
   pcl::transformPointCloud(*cropped_, target, map_T_sensor.matrix());
 
+  if (!self_.empty()) {
+    // Self-filter: drop points on the robot's legs (in place; an AABB test first, so the ground
+    // points away from the legs cost two comparisons).
+    Eigen::Vector3f lo = self_[0].a, hi = self_[0].a;
+    for (const SelfCapsule& c : self_) {
+      const Eigen::Vector3f r = Eigen::Vector3f::Constant(c.radius);
+      lo = lo.cwiseMin(c.a - r).cwiseMin(c.b - r);
+      hi = hi.cwiseMax(c.a + r).cwiseMax(c.b + r);
+    }
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < target.size(); ++i) {
+      const Eigen::Vector3f p = target.points[i].getVector3fMap();
+      bool inside = false;
+      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
+        for (const SelfCapsule& c : self_)
+          if (c.contains(p)) {
+            inside = true;
+            break;
+          }
+      if (!inside) target.points[k++] = target.points[i];
+    }
+    counts.self = target.size() - k;
+    target.points.resize(k);
+    target.width = static_cast<std::uint32_t>(k);
+    target.height = 1;
+  }
+
   if (config_.voxel_size > 0.0) {
     // One centroid per voxel of the map grid: VoxelGrid indexes floor(p / leaf) in absolute map
     // coordinates, the same lattice as the OctoMap keys when leaf == map resolution.

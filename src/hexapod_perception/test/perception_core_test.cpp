@@ -221,6 +221,55 @@ TEST(CloudFilter, NanAndOutOfRangePointsAreIgnored) {
   EXPECT_EQ(fb.process(Cloud(), cam.cast<float>(), kBase.cast<float>(), map_dirty).counts.output, 0u);
 }
 
+// Self-filter: exactly the points within the radius of a leg capsule are removed; truth = distance to
+// a densely sampled segment (not the projection formula of SelfCapsule::contains).
+TEST(CloudFilter, SelfFilterRemovesPointsOnTheLegsOnly) {
+  CloudFilterConfig fc;
+  CloudFilter filter(fc);
+  const Eigen::Vector3f a(0.2f, -0.1f, 1.0f), b(0.35f, 0.05f, 1.2f);
+  const float r = 0.04f;
+  filter.setSelfCapsules({SelfCapsule{a, b, r}, SelfCapsule{Eigen::Vector3f(-0.3f, 0.3f, 1.5f),
+                                                             Eigen::Vector3f(-0.3f, 0.3f, 1.5f), 0.02f}});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> ux(0.0f, 0.6f), uy(-0.3f, 0.3f), uz(0.8f, 1.4f);
+  Cloud in;
+  for (int k = 0; k < 20000; ++k) in.push_back(pcl::PointXYZ(ux(rng), uy(rng), uz(rng)));
+  for (int k = 0; k < 200; ++k) in.push_back(pcl::PointXYZ(-0.3f + 0.0001f * k, 0.3f, 1.5f));  // in the ball
+  in.width = static_cast<std::uint32_t>(in.size());
+  in.height = 1;
+  Box3 region;
+  region.min = Eigen::Vector3f(-5, -5, -5);
+  region.max = Eigen::Vector3f(5, 5, 5);
+  Cloud out;
+  const FilterCounts c = filter.apply(in, Eigen::Isometry3f::Identity(), region, out);
+  auto dist = [&](const Eigen::Vector3f& p) {
+    double d = 1e9;
+    for (int k = 0; k <= 2000; ++k) d = std::min(d, (p - (a + (b - a) * (k / 2000.f))).cast<double>().norm());
+    return d;
+  };
+  std::size_t expect_removed = 200, checked = 0;
+  std::vector<char> kept_flag;
+  for (std::size_t k = 0; k < 20000; ++k) {
+    const double d = dist(in.points[k].getVector3fMap());
+    if (d < r - 1e-3) ++expect_removed;
+    else if (d > r + 1e-3) ++checked;
+  }
+  // Every output point is outside both capsules (by the sampled distance) ...
+  for (const auto& p : out.points) {
+    EXPECT_GT(dist(p.getVector3fMap()), r - 1e-3);
+    EXPECT_GT((p.getVector3fMap() - Eigen::Vector3f(-0.3f, 0.3f, 1.5f)).norm(), 0.02f - 1e-4f);
+  }
+  // ... and all points clearly outside survive.
+  EXPECT_GE(out.size(), checked);
+  EXPECT_LE(out.size(), in.size() - expect_removed);
+  EXPECT_EQ(c.self, in.size() - out.size());
+  EXPECT_GT(c.self, 300u);  // the capsule is ~0.8 % of the sampled volume (~160 points) + 200 in the ball
+  // No capsules: nothing removed.
+  filter.setSelfCapsules({});
+  EXPECT_EQ(filter.apply(in, Eigen::Isometry3f::Identity(), region, out).self, 0u);
+  EXPECT_EQ(out.size(), in.size());
+}
+
 TEST(ElevationGrid, MovingWindowKeepsWorldCellsConsistent) {
   Rig rig;
   const Scene scene = test::stripsScene(0.45, 0.3);

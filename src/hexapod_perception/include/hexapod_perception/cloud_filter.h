@@ -5,7 +5,9 @@
 ///        region and height band around the robot, voxel down-sampling at the map resolution.
 ///        Every stage is a PCL filter; this class only orders them and reuses the buffers.
 #include <cstddef>
+#include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
@@ -38,12 +40,29 @@ struct Box3 {
   }
 };
 
+/// A capsule in the map frame: the segment a-b dilated by `radius` [m]. CloudFilter removes the
+/// points inside these (the robot's own legs, which the head camera sees: without this self-filter
+/// a standing front foot shows up as a 5 cm bump and a swinging leg as an obstacle).
+struct SelfCapsule {
+  Eigen::Vector3f a{0, 0, 0};
+  Eigen::Vector3f b{0, 0, 0};
+  float radius = 0.0f;
+  /// True if p is within `radius` of the segment a-b.
+  bool contains(const Eigen::Vector3f& p) const {
+    const Eigen::Vector3f ab = b - a;
+    const float len2 = ab.squaredNorm();
+    const float t = len2 > 0.f ? std::min(1.f, std::max(0.f, (p - a).dot(ab) / len2)) : 0.f;
+    return (p - (a + t * ab)).squaredNorm() <= radius * radius;
+  }
+};
+
 /// Point counts after each stage of CloudFilter::apply.
 struct FilterCounts {
   std::size_t input = 0;      ///< points in the raw cloud (incl. NaN)
   std::size_t finite = 0;     ///< after NaN removal
   std::size_t in_range = 0;   ///< after the depth limits
   std::size_t in_region = 0;  ///< after the crop to the map region / height band
+  std::size_t self = 0;       ///< removed by the self-filter (inside a SelfCapsule)
   std::size_t output = 0;     ///< after voxel down-sampling
 };
 
@@ -70,10 +89,13 @@ class CloudFilter {
                      Cloud& out);
 
   const CloudFilterConfig& config() const { return config_; }
+  /// Robot parts (map frame) whose points the next apply() calls remove; empty = no self-filter.
+  void setSelfCapsules(const std::vector<SelfCapsule>& capsules) { self_ = capsules; }
 
  private:
   CloudFilterConfig config_;
   Cloud::Ptr finite_, ranged_, transformed_, cropped_;
+  std::vector<SelfCapsule> self_;
 };
 
 }  // namespace hexapod_perception

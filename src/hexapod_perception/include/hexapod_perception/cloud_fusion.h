@@ -29,6 +29,8 @@ class CloudFusion {
                       const Eigen::Vector3f& robot, TerrainMap& map);
 
   const Cloud& filtered() const { return filtered_; }
+  /// Robot parts (map frame) removed from the following clouds (CloudFilter::setSelfCapsules).
+  void setSelfCapsules(const std::vector<SelfCapsule>& capsules) { filter_.setSelfCapsules(capsules); }
 
  private:
   CloudFilter filter_;

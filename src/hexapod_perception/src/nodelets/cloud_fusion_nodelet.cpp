@@ -136,6 +136,17 @@ class CloudFusionNodelet : public nodelet::Nodelet {
     }
     if (n > 0) unpackXYZ(msg->data.data(), n, msg->point_step, off[0], off[1], off[2], cloud_);
     else cloud_.clear();
+    if (!updateSelfFilter(msg->header.stamp)) {
+      // The legs' TF (robot_state_publisher) is not there yet: a leg seen now would stay in the
+      // map (nothing carves a voxel the camera only sees from the front), so wait for it, at most
+      // self_filter/wait of ROS time after the first cloud, then fuse without those legs.
+      if (first_cloud_.isZero()) first_cloud_ = msg->header.stamp;
+      if ((msg->header.stamp - first_cloud_).toSec() < params_.self_filter_wait) {
+        std::lock_guard<std::mutex> lock(stats_mutex_);
+        ++waiting_self_;
+        return;
+      }
+    }
     const ros::WallTime t1 = ros::WallTime::now();
     const Eigen::Vector3d robot = map_T_robot.translation();
     const Eigen::Vector3d heading = map_T_robot.linear().col(0);
@@ -158,6 +169,7 @@ class CloudFusionNodelet : public nodelet::Nodelet {
     if (fs.counts.output == 0) ++empty_;
     points_in_ = fs.counts.input;
     points_out_ = fs.counts.output;
+    points_self_ = fs.counts.self;
     unpack_ms_.add((t1 - t0).toSec() * 1e3);
     filter_ms_.add(fs.filter_ms);
     insert_ms_.add(fs.insert.insert_ms);
@@ -167,6 +179,38 @@ class CloudFusionNodelet : public nodelet::Nodelet {
     if (tf_wait > params_.tf_wait_warn)
       NODELET_WARN_THROTTLE(5.0, "cloud_fusion: cloud waited %.0f ms for %s -> %s", tf_wait * 1e3,
                             msg->header.frame_id.c_str(), params_.map_frame.c_str());
+  }
+
+  /// Leg capsules in the map frame at `stamp` (the latest TF if the stamp is not yet available, e.g.
+  /// robot_state_publisher lagging the camera by a tick); legs without TF are skipped (counted).
+  /// Returns false if a leg's TF is missing (and no complete set was ever seen).
+  bool updateSelfFilter(const ros::Time& stamp) {
+    if (!params_.self_filter) return true;
+    capsules_.clear();
+    std::size_t missing = 0;
+    for (const std::string& leg : params_.self_filter_legs) {
+      Eigen::Vector3f prev;
+      for (std::size_t k = 0; k < params_.self_filter_chain.size(); ++k) {
+        const std::string frame = leg + params_.self_filter_chain[k];
+        Eigen::Vector3f p;
+        try {
+          const ros::Time t = tf_buffer_->canTransform(params_.map_frame, frame, stamp) ? stamp : ros::Time(0);
+          p = tf2::transformToEigen(tf_buffer_->lookupTransform(params_.map_frame, frame, t)).translation().cast<float>();
+        } catch (const tf2::TransformException& e) {
+          ++missing;
+          NODELET_WARN_ONCE("cloud_fusion: self-filter without %s (%s); that leg is not filtered", frame.c_str(),
+                            e.what());
+          break;
+        }
+        if (k > 0) capsules_.push_back({prev, p, static_cast<float>(params_.self_filter_radius)});
+        prev = p;
+      }
+    }
+    fusion_->setSelfCapsules(capsules_);
+    if (missing == 0) self_complete_once_ = true;
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    self_missing_ = missing;
+    return missing == 0 || self_complete_once_;
   }
 
   void publishDiagnostics(const ros::WallTimerEvent&) {
@@ -199,6 +243,8 @@ class CloudFusionNodelet : public nodelet::Nodelet {
     st.values = {kv("clouds_received", received_), kv("clouds_fused", fused_), kv("clouds_dropped", dropped_),
                  kv("clouds_empty", empty_), kv("clouds_malformed", malformed_),
                  kv("seconds_since_cloud", since), kv("points_in", points_in_), kv("points_out", points_out_),
+                 kv("points_self_filtered", points_self_), kv("self_filter_frames_missing", self_missing_),
+                 kv("clouds_waiting_for_self_filter_tf", waiting_self_),
                  kv("unpack_ms_median", unpack_ms_.quantile(0.5)), kv("filter_ms_median", filter_ms_.quantile(0.5)),
                  kv("filter_ms_p95", filter_ms_.quantile(0.95)), kv("insert_ms_median", insert_ms_.quantile(0.5)),
                  kv("insert_ms_p95", insert_ms_.quantile(0.95)), kv("crop_ms_max", crop_ms_.max()),
@@ -223,7 +269,11 @@ class CloudFusionNodelet : public nodelet::Nodelet {
   std::mutex stats_mutex_;
   std::size_t received_ = 0, fused_ = 0, dropped_ = 0, empty_ = 0, malformed_ = 0;
   std::size_t dropped_reported_ = 0, empty_reported_ = 0, malformed_reported_ = 0;
-  std::size_t points_in_ = 0, points_out_ = 0;
+  std::size_t points_in_ = 0, points_out_ = 0, points_self_ = 0, self_missing_ = 0;
+  std::vector<SelfCapsule> capsules_;
+  bool self_complete_once_ = false;
+  ros::Time first_cloud_;
+  std::size_t waiting_self_ = 0;
   ros::WallTime last_received_;
   RollingStats unpack_ms_, filter_ms_, insert_ms_, crop_ms_, total_ms_, tf_wait_ms_;
 };

@@ -5,6 +5,7 @@
 ///        (config/perception.yaml); every value is validated and a bad one throws ConfigError
 ///        naming the parameter, its value and the allowed range.
 #include <string>
+#include <vector>
 
 #include <ros/node_handle.h>
 
@@ -34,6 +35,13 @@ struct PerceptionParams {
   double points_rate = 5.0;                ///< /elevation_map/points and /edges rate limit [Hz]
   double markers_rate = 1.0;               ///< /octomap/occupied rate limit [Hz]
   double diagnostics_rate = 1.0;           ///< /diagnostics rate [Hz]
+  /// Self-filter: for each leg prefix, capsules along the TF chain prefix+suffix[0] -> [1] -> ...
+  /// (default thigh -> shank -> foot origins) of radius self_filter_radius; points inside are removed.
+  bool self_filter = true;
+  std::vector<std::string> self_filter_legs{"rf", "rm", "rr", "lr", "lm", "lf"};
+  std::vector<std::string> self_filter_chain{"_thigh", "_shank", "_foot"};
+  double self_filter_radius = 0.04;        ///< [m] (shank 0.015, thigh 0.025, foot 0.02 + margin)
+  double self_filter_wait = 2.0;           ///< [s] hold clouds this long after the first one for the legs' TF
   void validate() const;
 };
 
@@ -63,6 +71,11 @@ inline void PerceptionParams::validate() const {
   hexapod_perception::detail::requireRange("points_rate", points_rate, 0.0, 100.0);
   hexapod_perception::detail::requireRange("markers_rate", markers_rate, 0.0, 100.0);
   hexapod_perception::detail::requireRange("diagnostics_rate", diagnostics_rate, 0.1, 100.0);
+  hexapod_perception::detail::requireRange("self_filter.radius", self_filter_radius, 0.0, 0.3);
+  hexapod_perception::detail::requireRange("self_filter.wait", self_filter_wait, 0.0, 60.0);
+  if (self_filter && self_filter_chain.size() < 2)
+    throw ConfigError("self_filter.chain", std::to_string(self_filter_chain.size()) + " frames",
+                      "at least 2 frame suffixes (one capsule per consecutive pair)");
   // The map must hold the grid's band (nothing outside the map band is ever inserted).
   if (grid.band_min < map.band_min || grid.band_max > map.band_max)
     throw ConfigError("elevation_grid.band_min/band_max",
@@ -92,6 +105,11 @@ inline PerceptionParams loadParams(const ros::NodeHandle& nh) {
   get(nh, "cloud_filter/min_depth", p.filter.min_depth);
   get(nh, "cloud_filter/max_depth", p.filter.max_depth);
   get(nh, "cloud_filter/voxel_size", p.filter.voxel_size);
+  get(nh, "self_filter/enabled", p.self_filter);
+  get(nh, "self_filter/legs", p.self_filter_legs);
+  get(nh, "self_filter/chain", p.self_filter_chain);
+  get(nh, "self_filter/radius", p.self_filter_radius);
+  get(nh, "self_filter/wait", p.self_filter_wait);
 
   TerrainMapConfig& m = p.map;
   get(nh, "terrain_map/resolution", m.resolution);
