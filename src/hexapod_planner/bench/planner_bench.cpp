@@ -11,7 +11,7 @@
 // (the default with one seed candidate, INFO only).
 // Usage: hexapod_planner_bench [problems=10000]. Exploration knobs (environment, not used by make bench):
 // BENCH_SIGMA (cells), BENCH_MAX_YAW (rad), BENCH_SEED (seed_step of the defaults / _seeded),
-// BENCH_CANDIDATES, BENCH_SEEDED_CANDIDATES, BENCH_MARGIN, BENCH_XTOL, BENCH_FTOL.
+// BENCH_CANDIDATES, BENCH_SEEDED_CANDIDATES, BENCH_MARGIN, BENCH_SEPARATION, BENCH_XTOL, BENCH_FTOL.
 #include "hexapod_planner/foothold_optimizer.h"
 #include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/synthetic_terrain.h"
@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   FootholdOptimizerConfig defaults;
   if (std::getenv("BENCH_XTOL")) defaults.x_tolerance = std::atof(std::getenv("BENCH_XTOL"));
   if (std::getenv("BENCH_CANDIDATES")) defaults.seed_candidates = std::atoi(std::getenv("BENCH_CANDIDATES"));
+  if (std::getenv("BENCH_SEPARATION")) defaults.seed_separation = std::atof(std::getenv("BENCH_SEPARATION"));
   if (std::getenv("BENCH_MARGIN")) defaults.seed_margin = std::atof(std::getenv("BENCH_MARGIN"));
   if (std::getenv("BENCH_FTOL")) defaults.f_tolerance = std::atof(std::getenv("BENCH_FTOL"));
 
@@ -130,6 +131,7 @@ int main(int argc, char** argv) {
     Method seeded{toString(t) + "_seeded", defaults, {}, {}, {}};  // + the default lattice seed
     seeded.config.solver = t;
     if (seeded.config.seed_step == 0.0) seeded.config.seed_step = 0.04;
+    seeded.config.seed_candidates = defaults.seed_candidates;  // the default seeding, whatever the knobs
     if (std::getenv("BENCH_SEEDED_CANDIDATES")) seeded.config.seed_candidates = std::atoi(std::getenv("BENCH_SEEDED_CANDIDATES"));
     if (std::getenv("BENCH_SEED")) seeded.config.seed_step = std::atof(std::getenv("BENCH_SEED"));  // + lattice seed
     methods.push_back(seeded);

@@ -14,7 +14,8 @@ gamma: 2.0                # weight of Q: adjust the group in the same direction 
 max_adjustment: 0.06      # Delta h_lim per axis [m] (0, 0.5]; a request's max_adjustment > 0 overrides it
 solver: lbfgs             # lbfgs | slsqp | mma | ccsaq | lm | grid
 seed_step: 0.04           # lattice seed for the continuous solvers [m]: < 0 map resolution, 0 off
-seed_candidates: 2        # polish from the k best lattice sums [1, 50]; 1 = only if the lattice beats the local optimum
+seed_candidates: 3        # polish from the k best lattice sums [1, 50]; 1 = only if the lattice beats the local optimum
+seed_separation: 1.5      # skip candidates within this many lattice steps of the local optimum [0, 10]
 seed_margin: 1.0          # [m] skip candidates whose lattice value exceeds the best so far by this [0, 10]
 max_iterations: 200       # objective evaluations (NLopt) or iterations (LM) [1, 100000]
 max_time: 0.005           # [s] per solve (0, 10]; on the limit the best point found is used

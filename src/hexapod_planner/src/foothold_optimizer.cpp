@@ -65,6 +65,7 @@ void FootholdOptimizerConfig::validate() const {
   if (!(lm_residual_offset > 0.0 && lm_residual_offset <= 1.0))
     failRange("lm_residual_offset", lm_residual_offset, "(0, 1] m");
   if (!(seed_margin >= 0.0 && seed_margin <= 10.0)) failRange("seed_margin", seed_margin, "[0, 10] m");
+  if (!(seed_separation >= 0.0 && seed_separation <= 10.0)) failRange("seed_separation", seed_separation, "[0, 10] lattice steps");
   if (!(seed_candidates >= 1 && seed_candidates <= 50)) failRange("seed_candidates", seed_candidates, "[1, 50]");
   if (!(lbfgs_memory >= 1 && lbfgs_memory <= 100)) failRange("lbfgs_memory", lbfgs_memory, "[1, 100]");
   if (!(std::isfinite(seed_step) && seed_step <= 0.1)) failRange("seed_step", seed_step, "(-inf, 0.1] m (0: off, < 0: map resolution)");
@@ -203,6 +204,7 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
       else outcome = {FootholdStatus::kOk, "start already stationary", 0};
       if (seed_solver_ && (outcome.status == FootholdStatus::kOk || outcome.status == FootholdStatus::kMaxIterations)) {
         const double f_local = problem.value(h);
+        const Eigen::VectorXd h_local = h;
         Eigen::VectorXd seed = h_pre;
         // The lattice never gets coarser than the box: at least {-lim, 0, +lim} per axis.
         const double step = seed_config_.grid_step > 0.0 ? seed_config_.grid_step : costmap.geometry().resolution;
@@ -223,6 +225,10 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
           for (const Eigen::VectorXd& start : seeds_) {
             // A lattice point much worse than the best point so far is unlikely to sit in a better basin.
             if (config_.seed_candidates > 1 && problem.value(start) > f_best + config_.seed_margin) continue;
+            // A candidate close to the local optimum and not better than it most likely lies in its basin.
+            if (config_.seed_candidates > 1 && problem.value(start) >= f_best &&
+                (start - h_local).lpNorm<Eigen::Infinity>() < config_.seed_separation * seed_config.grid_step)
+              continue;
             Eigen::VectorXd polished = start;
             const SolverOutcome second = solver_->solve(problem, config_, polished);
             outcome.iterations += second.iterations;

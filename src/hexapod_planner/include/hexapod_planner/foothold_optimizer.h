@@ -89,13 +89,16 @@ struct FootholdOptimizerConfig {
   /// Starts taken from the seed lattice, allowed [1, 50]: 1 = polish from the lattice optimum only when
   /// it beats the local optimum; k > 1 = polish from each of the k best lattice sums (distinct group
   /// shifts) and keep the best point.
-  /// Default 2: in the benchmark 1 candidate gave 96.7 % optimal / 12 us median, 2 gave 99.0 % / ~30 us
-  /// (docs/planner.md, "Default").
-  int seed_candidates = 2;
+  /// Default 3 (with seed_separation 1.5): in the benchmark 1 candidate gave 96.4 % optimal at 12 us
+  /// median, 3 gave 99.2 % at 14 us (docs/planner.md, section 5).
+  int seed_candidates = 3;
   /// With seed_candidates > 1, a candidate is polished only if its lattice value is below the best
   /// objective so far plus this margin [m], allowed [0, 10]. Default 1 m = every candidate (a 0.01 m
   /// margin halved the extra time but lost a third of the extra optimal solves).
   double seed_margin = 1.0;
+  /// With seed_candidates > 1, a candidate whose every coordinate is within this many lattice steps of
+  /// the local optimum from h_pre is skipped (same basin), allowed [0, 10].
+  double seed_separation = 1.5;
 
   /// Throws std::invalid_argument naming the parameter, its value and the allowed range.
   void validate() const;

@@ -67,6 +67,7 @@ inline PlannerParams loadPlannerParams(const ros::NodeHandle& pnh) {
   o.seed_step = read(pnh, "seed_step", o.seed_step);
   o.seed_candidates = read(pnh, "seed_candidates", o.seed_candidates);
   o.seed_margin = read(pnh, "seed_margin", o.seed_margin);
+  o.seed_separation = read(pnh, "seed_separation", o.seed_separation);
   o.lm_residual_offset = read(pnh, "lm_residual_offset", o.lm_residual_offset);
   o.lbfgs_memory = read(pnh, "lbfgs_memory", o.lbfgs_memory);
   p.map_timeout = read(pnh, "map_timeout", p.map_timeout);
