@@ -229,8 +229,17 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
             if (config_.seed_candidates > 1 && problem.value(start) >= f_best &&
                 (start - h_local).lpNorm<Eigen::Infinity>() < config_.seed_separation * seed_config.grid_step)
               continue;
+            // max_time bounds the whole solve: each polish gets what is left.
+            FootholdOptimizerConfig polish_config = config_;
+            polish_config.max_time =
+                config_.max_time - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (polish_config.max_time <= 0.0) {
+              outcome.status = FootholdStatus::kMaxIterations;
+              outcome.text = "time limit reached while polishing seeds (best point used)";
+              break;
+            }
             Eigen::VectorXd polished = start;
-            const SolverOutcome second = solver_->solve(problem, config_, polished);
+            const SolverOutcome second = solver_->solve(problem, polish_config, polished);
             outcome.iterations += second.iterations;
             const bool usable = second.status == FootholdStatus::kOk || second.status == FootholdStatus::kMaxIterations;
             const Eigen::VectorXd& candidate = usable && problem.value(polished) < problem.value(start) ? polished : start;

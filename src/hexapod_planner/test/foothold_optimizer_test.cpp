@@ -405,5 +405,20 @@ TEST(FootholdOptimizer, IterationLimitKeepsBestFeasiblePoint) {
   }
 }
 
+TEST(FootholdOptimizer, TimeLimitKeepsBestFeasiblePoint) {
+  const StepMap m = stepMap();
+  const NdciCostmap map(m.edge, NdciConfig());
+  const std::vector<Eigen::Vector3d> feet = {{m.x_step - 0.006, 0.5, 0.0}, {0.5, 0.3, 0.0}};
+  for (SolverType type : {SolverType::kLbfgs, SolverType::kSlsqp, SolverType::kMma, SolverType::kCcsaq, SolverType::kLm}) {
+    FootholdOptimizerConfig cfg = configFor(type);
+    cfg.max_time = 1e-9;  // expires before the first iteration completes
+    const FootholdResult res = FootholdOptimizer(cfg).solve(map, &m.elevation, feet);
+    EXPECT_EQ(res.status, FootholdStatus::kMaxIterations) << toString(type) << ": " << res.status_text;
+    EXPECT_LE(res.cost_after, res.cost_before) << toString(type);
+    for (int i = 0; i < 2; ++i)
+      EXPECT_LE((res.footholds[i].head<2>() - feet[i].head<2>()).lpNorm<Eigen::Infinity>(), 0.06 + 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace hexapod_planner
