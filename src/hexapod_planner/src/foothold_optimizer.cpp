@@ -268,7 +268,6 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
   if (!std::isfinite(f1)) return finish(FootholdStatus::kSolverFailed, "non-finite objective at the solution");
   if (f1 > f0) {
     // Never worse than h_pre: keep the preplanned footholds (not a failure: h_pre is feasible).
-    result.iterations = outcome.iterations;
     return finish(outcome.status, "no improvement over h_pre");
   }
   result.h = h;
