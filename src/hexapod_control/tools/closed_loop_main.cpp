@@ -1,6 +1,6 @@
 // hexapod_closed_loop: runs one closed-loop scenario (Bullet + controller, no ROS) and prints metrics.
 //   hexapod_closed_loop [--scenario stand|walk|turn|side|strips] [--seed N] [--vx V] [--vy V] [--wz W]
-//                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--true-heights] [--trace FILE]
+//                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--true-heights] [--set field=value] [--trace FILE]
 #include "closed_loop_harness.h"
 
 #include <cstdio>
@@ -47,6 +47,28 @@ int main(int argc, char** argv) {
     else if (a == "--true-heights") {  // Eq. 3 heights from the true terrain (a perfect elevation map, no planner)
       s.blind = false;
       s.use_true_heights = true;
+    }
+    else if (a == "--set") {  // tuning: --set name=value for a few controller fields
+      const std::string kv = next();
+      const auto eq = kv.find('=');
+      const std::string k = kv.substr(0, eq);
+      const double v = std::atof(kv.substr(eq + 1).c_str());
+      auto& c = s.controller;
+      if (k == "early_touchdown_phase") c.early_touchdown_phase = v;
+      else if (k == "stance_kp") c.joints.stance_kp = v;
+      else if (k == "stance_kd") c.joints.stance_kd = v;
+      else if (k == "swing_kp") c.joints.swing_kp = v;
+      else if (k == "search_speed") c.swing.search_speed = v;
+      else if (k == "max_touchdown_wait") c.gait.max_touchdown_wait = v;
+      else if (k == "impedance_kp") c.impedance.kp.setConstant(v);
+      else if (k == "impedance_kd") c.impedance.kd.setConstant(v);
+      else if (k == "mu") c.cbc.mu = v;
+      else if (k == "contact_min_force") c.contact_min_force = v;
+      else if (k == "height_time_constant") c.body.height_time_constant = v;
+      else {
+        std::fprintf(stderr, "unknown --set field %s\n", k.c_str());
+        return 2;
+      }
     }
     else if (a == "--trace") trace = next();
     else if (a == "--description-dir") desc_dir = next();
