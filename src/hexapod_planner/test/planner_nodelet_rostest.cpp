@@ -229,6 +229,36 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(stale->footholds[i].x, late.preplanned[i].x);
 }
 
+TEST(PlannerParams, ValidationNamesParameterValueAndRange) {
+  ros::NodeHandle bad("/bad_planner_params");
+  bad.setParam("max_adjustment", -0.25);
+  try {
+    ros_layer::loadPlannerParams(bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("max_adjustment"), std::string::npos) << what;
+    EXPECT_NE(what.find("-0.25"), std::string::npos) << what;
+  }
+  bad.setParam("max_adjustment", 0.05);
+  bad.setParam("solver", std::string("newton"));
+  EXPECT_THROW(ros_layer::loadPlannerParams(bad), std::invalid_argument);
+  bad.setParam("solver", std::string("lm"));
+  bad.setParam("map_timeout", 0.0);
+  try {
+    ros_layer::loadPlannerParams(bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("map_timeout"), std::string::npos) << e.what();
+  }
+  bad.setParam("map_timeout", 2.0);
+  const ros_layer::PlannerParams ok = ros_layer::loadPlannerParams(bad);
+  EXPECT_EQ(ok.optimizer.solver, SolverType::kLm);
+  EXPECT_DOUBLE_EQ(ok.optimizer.max_adjustment, 0.05);
+  EXPECT_DOUBLE_EQ(ok.map_timeout, 2.0);
+  bad.deleteParam("");
+}
+
 }  // namespace
 }  // namespace hexapod_planner
 
