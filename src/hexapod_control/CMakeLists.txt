@@ -13,6 +13,15 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msg
 # Only the message headers of hexapod_planner / hexapod_perception are used (by the nodelet). Finding them as
 # catkin components would also import their libraries, which the controller does not link; look up the
 # generated headers instead (package.xml still orders the builds).
+# In a single catkin_make space the headers are generated at build time into the devel space instead.
+set(HEXAPOD_MSG_DEP_TARGETS "")
+foreach(pkg hexapod_planner hexapod_perception)
+  string(TOUPPER ${pkg} PKG)
+  if(TARGET ${pkg}_generate_messages_cpp)
+    set(${PKG}_MSG_INCLUDE_DIR ${CATKIN_DEVEL_PREFIX}/include)
+    list(APPEND HEXAPOD_MSG_DEP_TARGETS ${pkg}_generate_messages_cpp)
+  endif()
+endforeach()
 find_path(HEXAPOD_PLANNER_MSG_INCLUDE_DIR hexapod_planner/FootholdPlan.h)
 find_path(HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR hexapod_perception/ElevationMap.h)
 find_package(Eigen3 REQUIRED)
@@ -50,9 +59,9 @@ add_library(${PROJECT_NAME}_core
   src/joint_command.cpp
   src/controller.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
-# The core needs only hexapod_description_core of the catkin libraries (no roscpp).
-find_library(HEXAPOD_DESCRIPTION_CORE_LIBRARY hexapod_description_core)
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${HEXAPOD_DESCRIPTION_CORE_LIBRARY}
+# The core needs only hexapod_description's library (no roscpp): hexapod_description_LIBRARIES, set by
+# find_package(catkin COMPONENTS hexapod_description), holds hexapod_description_core (a target in catkin_make).
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${hexapod_description_LIBRARIES}
   PRIVATE eiquadprog::eiquadprog NLopt::nlopt)
 
 # ---- ROS layer: the nodelet --------------------------------------------------------------------------
@@ -60,7 +69,8 @@ add_library(${PROJECT_NAME}_nodelet src/nodelets/tripod_controller_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet BEFORE PRIVATE include ${catkin_INCLUDE_DIRS}
   ${HEXAPOD_PLANNER_MSG_INCLUDE_DIR} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS}
+  ${HEXAPOD_MSG_DEP_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -73,9 +83,16 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The controller library does not depend on the simulator; only the harness, its tool, the closed-loop
 # test and the benchmark do. Looked up as an installed library so that a missing simulator only disables
 # these targets.
-find_path(HEXAPOD_SIM_INCLUDE_DIR hexapod_sim/simulator.h)
-find_library(HEXAPOD_SIM_CORE_LIBRARY hexapod_sim_core)
-find_path(HEXAPOD_SIM_TERRAIN_DIR strips.yaml PATH_SUFFIXES share/hexapod_sim/config/terrains)
+if(TARGET hexapod_sim_core)  # catkin_make: the simulator is a target of the same CMake project
+  get_target_property(HEXAPOD_SIM_SOURCE_DIR hexapod_sim_core SOURCE_DIR)
+  set(HEXAPOD_SIM_INCLUDE_DIR ${HEXAPOD_SIM_SOURCE_DIR}/include)
+  set(HEXAPOD_SIM_CORE_LIBRARY hexapod_sim_core)
+  set(HEXAPOD_SIM_TERRAIN_DIR ${HEXAPOD_SIM_SOURCE_DIR}/config/terrains)
+else()
+  find_path(HEXAPOD_SIM_INCLUDE_DIR hexapod_sim/simulator.h)
+  find_library(HEXAPOD_SIM_CORE_LIBRARY hexapod_sim_core)
+  find_path(HEXAPOD_SIM_TERRAIN_DIR strips.yaml PATH_SUFFIXES share/hexapod_sim/config/terrains)
+endif()
 get_filename_component(HEXAPOD_DESCRIPTION_SHARE "${hexapod_description_DIR}/.." ABSOLUTE)
 if(HEXAPOD_SIM_INCLUDE_DIR AND HEXAPOD_SIM_CORE_LIBRARY AND HEXAPOD_SIM_TERRAIN_DIR)
   set(HEXAPOD_HAVE_SIM TRUE)
