@@ -56,6 +56,7 @@ controller:
   stop_delay: 0.2           # [s]
   max_step: 0.2             # Eq. 3 step clamp [m]
   fit_stance_plane_tilt: false
+  teleport_distance: 0.15   # [m] body jump in one tick (sim reset/load_terrain) -> restart with a stand-up
 node:
   stale_timeout: 0.1        # [s] sim time: IMU / odometry older than this -> damping stance
   joint_state_timeout: 0.5  # [s] wall time without /joint_states while running -> damping command

@@ -36,6 +36,7 @@ void Controller::Config::validate() const {
   check("max_vy", max_vy, 0.0, 2.0);
   check("max_yaw_rate", max_yaw_rate, 0.0, 5.0);
   check("stop_delay", stop_delay, 0.0, 5.0);
+  check("teleport_distance", teleport_distance, 0.01, 100.0);
 }
 
 Controller::Controller(const hexapod_description::RobotDescription& robot, const Config& config,
@@ -196,6 +197,15 @@ JointCommandData Controller::update(const RobotState& m, const VelocityCommand& 
   const int n = robot_.numLegs();
   JointCommandData out;
   out.resize(robot_.numJoints());
+  if (have_t_ && (t < t_prev_ || (m.position - last_position_).norm() > config_.teleport_distance)) {
+    // Teleported (simulator reset) or time went back: forget the gait, the support points and the reference.
+    ++restarts_;
+    gait_ = GaitScheduler(config_.gait, robot_.numLegs());
+    for (auto& l : legs_) l.mode = LegMode::kStance;
+    if (mode_ != Mode::kDamping) mode_ = Mode::kIdle;
+    have_t_ = false;
+  }
+  last_position_ = m.position;
   const double dt = have_t_ ? std::clamp(t - t_prev_, 0.0, 0.05) : 0.0;
   t_prev_ = t;
   have_t_ = true;

@@ -128,3 +128,21 @@ TEST(Controller, NonFiniteCommandIsZeroedAndLimitsClamp) {
   EXPECT_EQ(c.clampedCommand().vy, c.config().max_vy);
   EXPECT_EQ(c.clampedCommand().yaw_rate, -c.config().max_yaw_rate);
 }
+
+TEST(Controller, TeleportRestartsWithAStandUp) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.2;
+  Controller c(hexapod_control::test::robot(), cfg);
+  RobotState s = nominalState(c);
+  double t = 0.0;
+  for (int k = 0; k < 300; ++k) c.update(s, VelocityCommand(), t += 0.001);
+  ASSERT_EQ(c.mode(), Controller::Mode::kStanding);
+  s.position.x() += 2.0;  // the simulator respawned the robot elsewhere
+  c.update(s, VelocityCommand(), t += 0.001);
+  EXPECT_EQ(c.mode(), Controller::Mode::kStandingUp);
+  EXPECT_EQ(c.restarts(), 1u);
+  for (int k = 0; k < 300; ++k) c.update(s, VelocityCommand(), t += 0.001);
+  EXPECT_EQ(c.mode(), Controller::Mode::kStanding);
+  EXPECT_NEAR(c.bodyTarget().position.x(), 2.0, 1e-6);  // the reference restarted at the new pose
+  for (const auto& l : c.legs()) EXPECT_NEAR(l.target.x(), l.foot.x(), 1e-9);
+}

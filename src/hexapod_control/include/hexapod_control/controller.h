@@ -54,6 +54,9 @@ class Controller {
     double max_vx = 0.3, max_vy = 0.2, max_yaw_rate = 1.0;  ///< command limits [m/s], [rad/s]
     double stop_delay = 0.2;            ///< zero command this long -> stop walking [s]
     bool fit_stance_plane_tilt = false; ///< Eq. 3 heights: tilted LSQ plane (true) or level mean (false)
+    /// A body jump beyond this in one tick (the simulator's reset / load_terrain teleports the robot) or time
+    /// running backwards restarts the controller with a stand-up [m].
+    double teleport_distance = 0.15;
     void validate() const;
   };
 
@@ -97,6 +100,8 @@ class Controller {
   unsigned qpFailures() const { return cbc_.failures(); }
   unsigned plannedSteps() const { return planned_steps_; }
   unsigned blindSteps() const { return blind_steps_; }
+  /// Number of restarts after a teleport or a time jump.
+  unsigned restarts() const { return restarts_; }
   const Config& config() const { return config_; }
   const LegKinematics& kinematics(int leg) const { return kin_[leg]; }
   /// Nominal foot position of a leg in the body frame (Eq. 3's {B}p_hip interpretation) [m].
@@ -134,7 +139,8 @@ class Controller {
   std::vector<Eigen::Vector3d> stand_start_, q_;
   BodyState body_target_;
   VelocityCommand cmd_;
-  unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0;
+  unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0, restarts_ = 0;
+  Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   int swing_group_ = -1;
   std::vector<int> swing_legs_;
   std::function<void(const FootholdRequestData&)> request_cb_;

@@ -128,6 +128,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.stop_delay = num(pnh, "controller/stop_delay", c.stop_delay, 0.0, 5.0);
   c.preplanner.max_step = num(pnh, "controller/max_step", c.preplanner.max_step, 1e-3, 1.0);
   c.fit_stance_plane_tilt = read(pnh, "controller/fit_stance_plane_tilt", c.fit_stance_plane_tilt);
+  c.teleport_distance = num(pnh, "controller/teleport_distance", c.teleport_distance, 0.01, 100.0);
   p.stale_timeout = num(pnh, "node/stale_timeout", p.stale_timeout, 1e-3, 10.0);
   p.joint_state_timeout = num(pnh, "node/joint_state_timeout", p.joint_state_timeout, 1e-3, 60.0);
   p.wait_for_imu = read(pnh, "node/wait_for_imu", p.wait_for_imu);
