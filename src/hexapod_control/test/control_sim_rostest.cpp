@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <mutex>
 #include <set>
+#include <utility>
 #include <string>
 
 namespace {
@@ -163,6 +164,65 @@ TEST(ControlSim, WalksThreeMetresWithoutSlips) {
   EXPECT_GT(tot.touchdowns, 100);
   EXPECT_FALSE(tot.fell);
   EXPECT_EQ(mon->mode, 2u);  // stopped: standing again
+}
+
+namespace {
+/// Commands (vx, vy, wz) for `seconds` of sim time, then zero for 1.5 s; returns start and end odometry.
+std::pair<nav_msgs::Odometry, nav_msgs::Odometry> drive(double vx, double vy, double wz, double seconds) {
+  nav_msgs::Odometry a, b;
+  {
+    std::lock_guard<std::mutex> l(mon->m);
+    a = mon->odom;
+    mon->recording = true;
+  }
+  const double t0 = simNow();
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(120.0);
+  while (ros::ok() && simNow() < t0 + seconds && ros::WallTime::now() < end) {
+    sendCmd(vx, vy, wz);
+    ros::WallDuration(0.01).sleep();
+  }
+  const double t1 = simNow();
+  while (ros::ok() && simNow() < t1 + 1.5 && ros::WallTime::now() < end) {
+    sendCmd(0.0, 0.0, 0.0);
+    ros::WallDuration(0.01).sleep();
+  }
+  std::lock_guard<std::mutex> l(mon->m);
+  mon->recording = false;
+  b = mon->odom;
+  return {a, b};
+}
+}  // namespace
+
+TEST(ControlSim, TurnsNinetyDegreesInPlace) {
+  const int slips_before = [] {
+    std::lock_guard<std::mutex> l(mon->m);
+    return mon->metrics.totals().slips;
+  }();
+  const auto [a, b] = drive(0.0, 0.0, 0.5, M_PI / 2 / 0.5);
+  const double yaw = std::remainder(yawOf(b) - yawOf(a), 2 * M_PI);
+  const double moved = std::hypot(b.pose.pose.position.x - a.pose.pose.position.x,
+                                  b.pose.pose.position.y - a.pose.pose.position.y);
+  std::printf("turn: %.2f deg, moved %.3f m\n", yaw * 180 / M_PI, moved);
+  EXPECT_NEAR(yaw, M_PI / 2, 5.0 * M_PI / 180);
+  EXPECT_LT(moved, 0.1);
+  std::lock_guard<std::mutex> l(mon->m);
+  EXPECT_EQ(mon->metrics.totals().slips, slips_before);
+  EXPECT_FALSE(mon->metrics.totals().fell);
+}
+
+TEST(ControlSim, WalksSideways) {
+  const auto [a, b] = drive(0.0, 0.1, 0.0, 8.0);
+  // sideways in the body frame; the body now faces +y after the turn, so "left" is -x in odom
+  const double yaw0 = yawOf(a);
+  const double dx = b.pose.pose.position.x - a.pose.pose.position.x, dy = b.pose.pose.position.y - a.pose.pose.position.y;
+  const double left = -std::sin(yaw0) * dx + std::cos(yaw0) * dy, fwd = std::cos(yaw0) * dx + std::sin(yaw0) * dy;
+  std::printf("side: %.3f m left, %.3f m forward, yaw drift %.2f deg\n", left, fwd,
+              std::remainder(yawOf(b) - yaw0, 2 * M_PI) * 180 / M_PI);
+  EXPECT_NEAR(left, 0.8, 0.08);  // 8 s at 0.1 m/s (the ramp-up lag is recovered by the ramp-down)
+  EXPECT_LT(std::abs(fwd), 0.05);
+  EXPECT_LT(std::abs(std::remainder(yawOf(b) - yaw0, 2 * M_PI)), 3.0 * M_PI / 180);
+  std::lock_guard<std::mutex> l(mon->m);
+  EXPECT_FALSE(mon->metrics.totals().fell);
 }
 
 TEST(ControlSim, EveryTickAnsweredInLockstep) {
