@@ -17,10 +17,12 @@ const hexapod_description::RobotDescription& robot() {
 }
 void print(const char* name, const harness::Result& r) {
   std::printf("[%s] fell=%d err='%s' dist_x=%.3f mean_speed=%.4f lateral=%.4f yaw_total=%.2f deg drift=%.2f deg "
-              "slips=%d touchdowns=%d edge=%d stand_err=%.4f m stand_rp=%.3f deg qp_fail=%u rtf=%.1f\n",
+              "slips=%d touchdowns=%d edge=%d stand_err=%.4f m stand_rp=%.3f deg qp_fail=%u rtf=%.1f "
+              "leg_clearance=%.3f m self_collisions=%d\n",
               name, r.fell, r.error.c_str(), r.distance_x, r.mean_speed, r.lateral_speed,
               r.yaw_change_total * 180 / M_PI, r.heading_drift * 180 / M_PI, r.walk.slips, r.walk.touchdowns,
-              r.walk.edge_touchdowns, r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.qp_failures, r.rtf);
+              r.walk.edge_touchdowns, r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.qp_failures, r.rtf,
+              r.min_leg_clearance, r.self_collision_samples);
 }
 constexpr double kDeg = M_PI / 180.0;
 }  // namespace
@@ -34,6 +36,7 @@ TEST(ClosedLoop, StandsTenSeconds) {
   print("stand", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collision_samples, 0);
   EXPECT_LT(r.height_err_max, 0.01);
   EXPECT_LT(r.roll_pitch_max, 1.0 * kDeg);
   EXPECT_EQ(r.qp_failures, 0u);
@@ -48,6 +51,7 @@ TEST(ClosedLoop, WalksThreeMetresOnFlat) {
   print("walk", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collision_samples, 0);
   EXPECT_GE(r.distance_x, 2.95);
   EXPECT_NEAR(r.mean_speed, 0.2, 0.05 * 0.2);
   EXPECT_LT(r.heading_drift, 3.0 * kDeg);
@@ -64,6 +68,7 @@ TEST(ClosedLoop, TurnsNinetyDegreesInPlace) {
   print("turn", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collision_samples, 0);
   EXPECT_NEAR(r.yaw_change_total, M_PI / 2, 5.0 * kDeg);
   EXPECT_LT(r.distance, 0.1);
   EXPECT_EQ(r.walk.slips, 0);
@@ -77,6 +82,7 @@ TEST(ClosedLoop, WalksSideways) {
   print("side", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.self_collision_samples, 0);
   EXPECT_NEAR(r.mean_speed, 0.1, 0.05 * 0.1);
   EXPECT_LT(std::abs(r.lateral_speed), 0.01);
   EXPECT_LT(r.heading_drift, 3.0 * kDeg);
@@ -98,6 +104,7 @@ TEST(ClosedLoop, CrossesTheStripsBlindOnThreeSeeds) {
     print(name, r);
     ASSERT_TRUE(r.error.empty()) << r.error;
     EXPECT_FALSE(r.fell) << "seed " << seed;
+    EXPECT_EQ(r.self_collision_samples, 0) << "seed " << seed;
     EXPECT_GE(r.distance_x, 2.9) << "seed " << seed;
     crossed += !r.fell && r.distance_x >= 2.9;
   }

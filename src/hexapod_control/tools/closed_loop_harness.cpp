@@ -28,6 +28,60 @@ hexapod_sim::Terrain makeTerrain(const Scenario& s) {
   return hexapod_sim::parseTerrainYaml(text, s.terrain_file, slash == std::string::npos ? "." : s.terrain_file.substr(0, slash));
 }
 
+// Closest distance between segments [p0, p1] and [q0, q1].
+double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                       const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a < 1e-12 && e < 1e-12) return r.norm();
+  if (a < 1e-12) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double cc = d1.dot(r);
+    if (e < 1e-12) {
+      s = std::clamp(-cc / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), den = a * e - b * b;
+      s = den > 1e-12 ? std::clamp((b * f - cc * e) / den, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-cc / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - cc) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p0 + d1 * s) - (q0 + d2 * t)).norm();
+}
+
+/// Smallest surface distance between collision shapes (cylinders as capsules, spheres) of different legs.
+double legClearance(const hexapod_sim::Simulator& sim, const hexapod_description::RobotDescription& robot) {
+  struct Seg {
+    int leg;
+    Eigen::Vector3d a, b;
+    double r;
+  };
+  std::vector<Seg> segs;
+  for (const auto& s : sim.robotShapes()) {
+    int leg = -1;
+    for (int i = 0; i < robot.numLegs(); ++i)
+      if (s.link.rfind(robot.legs[i].name + "_", 0) == 0) leg = i;
+    if (leg < 0 || s.type == hexapod_sim::RobotShape::kBox) continue;
+    const Eigen::Isometry3d w = sim.linkPose(s.link) * s.origin;
+    const double half = s.type == hexapod_sim::RobotShape::kCylinder ? 0.5 * s.size.z() : 0.0;
+    segs.push_back({leg, w * Eigen::Vector3d(0, 0, -half), w * Eigen::Vector3d(0, 0, half), s.size.x()});
+  }
+  double best = 1e9;
+  for (size_t i = 0; i < segs.size(); ++i)
+    for (size_t j = i + 1; j < segs.size(); ++j)
+      if (segs[i].leg != segs[j].leg)
+        best = std::min(best, segmentDistance(segs[i].a, segs[i].b, segs[j].a, segs[j].b) - segs[i].r - segs[j].r);
+  return best;
+}
+
 RobotState toRobotState(const hexapod_sim::SimState& st) {
   RobotState r;
   r.position = st.base_position;
@@ -153,6 +207,11 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
         res.roll_pitch_max = std::max({res.roll_pitch_max, std::abs(roll), std::abs(pitch)});
       }
       if (on_tick) on_tick(st2.time, st2, ctrl);
+      if (st2.tick % 10 == 0) {  // self-collision check (capsule model of the legs' colliders)
+        const double clearance = legClearance(sim, robot);
+        res.min_leg_clearance = std::min(res.min_leg_clearance, clearance);
+        if (clearance < 0.0) ++res.self_collision_samples;
+      }
       // fall detection over the whole run (not only the recorded window)
       const Eigen::Matrix3d r = st2.base_orientation.toRotationMatrix();
       double ground = hexapod_sim::terrainHeightAt(terrain, st2.base_position.x(), st2.base_position.y());

@@ -45,6 +45,8 @@ struct Result {
   double height_err_max = 0.0;       ///< standing window: max |z - z_target| [m]
   double roll_pitch_max = 0.0;       ///< standing window [rad]
   hexapod_sim::WalkMetrics::Totals walk;  ///< during the command (slips, touchdowns, edges, variance)
+  int self_collision_samples = 0;    ///< samples (every 10 ticks) with two legs' collision shapes overlapping
+  double min_leg_clearance = 1e9;    ///< smallest surface distance between shapes of different legs [m]
   unsigned qp_failures = 0;
   unsigned steps = 0;
   double final_x = 0.0;

@@ -113,11 +113,12 @@ int main(int argc, char** argv) {
   std::printf("scenario=%s seed=%d fell=%d error='%s' sim_time=%.2f rtf=%.1f dist_x=%.3f dist=%.3f mean_speed=%.4f "
               "lateral_speed=%.4f yaw_change_deg=%.2f yaw_total_deg=%.2f heading_drift_deg=%.2f stand_height_err=%.4f "
               "stand_roll_pitch_deg=%.3f slips=%d touchdowns=%d edge_touchdowns=%d roll_var=%.2e pitch_var=%.2e "
-              "qp_failures=%u steps=%u final_x=%.3f tick_us_median=%.2f tick_us_p99=%.2f\n",
+              "qp_failures=%u steps=%u final_x=%.3f tick_us_median=%.2f tick_us_p99=%.2f self_collisions=%d "
+              "min_leg_clearance=%.4f\n",
               scenario.c_str(), s.seed, r.fell, r.error.c_str(), r.sim_time, r.rtf, r.distance_x, r.distance,
               r.mean_speed, r.lateral_speed, r.yaw_change * 180 / M_PI, r.yaw_change_total * 180 / M_PI, r.heading_drift * 180 / M_PI,
               r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.walk.slips, r.walk.touchdowns,
               r.walk.edge_touchdowns, r.walk.roll_variance, r.walk.pitch_variance, r.qp_failures, r.steps, r.final_x,
-              r.tick_us_median, r.tick_us_p99);
+              r.tick_us_median, r.tick_us_p99, r.self_collision_samples, r.min_leg_clearance);
   return r.fell || !r.error.empty() ? 1 : 0;
 }
