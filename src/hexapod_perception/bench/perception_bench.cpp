@@ -8,9 +8,14 @@
 /// consumer runs the same code as the nodelets: unpack -> PCL filters -> OctoMap insertion with
 /// free-space carving -> elevation grid + edges -> message fill. Latency = release -> map filled.
 ///
+/// The crop + prune of the bounded map runs after the map is filled (TerrainMapConfig::deferred_crop,
+/// as the nodelets do); its time is reported as crop_max_ms, not counted in the latency of a
+/// cloud, but it delays the next cloud if it overruns the 33 ms gap.
+///
 /// Part 1 compares the insertion modes offline (same clouds, no clock) to justify the default.
 /// Prints BENCH lines; finishes in well under 3 minutes.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <atomic>
@@ -30,6 +35,7 @@
 
 using namespace hexapod_perception;
 using Clock = std::chrono::steady_clock;
+constexpr int kDefaultInterleave = 2;  // = config/perception.yaml terrain_map/carve_interleave
 
 namespace {
 
@@ -92,12 +98,19 @@ struct Pipeline {
 };
 
 struct StageTimes {
-  std::vector<double> unpack, filter, insert, crop, grid, total;
+  std::vector<double> unpack, filter, insert, crop, grid, total, cpu;
 };
+/// CPU time of the calling thread [ms] (separates the work from waiting for a core on a shared machine).
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 /// The consumer's work for one cloud; returns total ms.
 double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainMap& map, const Pipeline& cfg,
                   StageTimes& st, std::size_t* points_out = nullptr) {
+  const double c0 = threadCpuMs();
   const auto t0 = Clock::now();
   unpackXYZ(p.data.data(), p.points, kStep, 0, 4, 8, scratch);
   const auto t1 = Clock::now();
@@ -112,9 +125,10 @@ double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainM
   st.unpack.push_back(ms(t0, t1));
   st.filter.push_back(fs.filter_ms);
   st.insert.push_back(fs.insert.insert_ms);
-  st.crop.push_back(fs.insert.crop_ms);
+  if (fs.insert.crop_ms > 0.0) st.crop.push_back(fs.insert.crop_ms);
   st.grid.push_back(ms(t2, t3));
   st.total.push_back(ms(t0, t3));
+  st.cpu.push_back(threadCpuMs() - c0);
   if (points_out) *points_out = fs.counts.output;
   return ms(t0, t3) + (msg_e.empty() && msg_d.empty() ? 1.0 : 0.0);
 }
@@ -131,27 +145,36 @@ void compareModes(const char* size, const std::vector<Packed>& clouds) {
     InsertMode mode;
     int merge;
     double voxel;
+    int interleave;
   };
   const Variant variants[] = {
-      {"full_rays_raw", InsertMode::kFullRays, 0, 0.0},
-      {"full_rays", InsertMode::kFullRays, 0, 0.02},
-      {"discretized", InsertMode::kDiscretized, 0, 0.02},
-      {"clipped_carve", InsertMode::kClippedCarve, 0, 0.02},
-      {"clipped_carve_merge8", InsertMode::kClippedCarve, 8, 0.02},
-      {"clipped_carve_novoxel", InsertMode::kClippedCarve, 0, 0.0},
-      {"clipped_carve_novoxel_merge8", InsertMode::kClippedCarve, 8, 0.0},
+      {"full_rays_raw", InsertMode::kFullRays, 0, 0.0, 1},
+      {"full_rays", InsertMode::kFullRays, 0, 0.02, 1},
+      {"discretized", InsertMode::kDiscretized, 0, 0.02, 1},
+      {"clipped_carve", InsertMode::kClippedCarve, 0, 0.02, 1},
+      {"clipped_carve_merge8", InsertMode::kClippedCarve, 8, 0.02, 1},
+      {"clipped_carve_novoxel", InsertMode::kClippedCarve, 0, 0.0, 1},
+      {"clipped_carve_novoxel_merge8", InsertMode::kClippedCarve, 8, 0.0, 1},
+      {"clipped_carve_novoxel_merge8_interleave2", InsertMode::kClippedCarve, 8, 0.0, 2},
+      {"clipped_carve_novoxel_merge8_interleave3", InsertMode::kClippedCarve, 8, 0.0, 3},
   };
   for (const Variant& v : variants) {
     Pipeline cfg;
     cfg.map_config.mode = v.mode;
     cfg.map_config.merge_stop_voxels = v.merge;
     cfg.filter_config.voxel_size = v.voxel;
+    cfg.map_config.carve_interleave = v.interleave;
     TerrainMap map(cfg.map_config);
     CloudFusion fusion(cfg.filter_config);
     StageTimes st;
     Cloud scratch;
     const int n = (v.mode == InsertMode::kClippedCarve) ? 60 : 20;
-    for (int k = 0; k < n; ++k) processOne(playback(clouds, static_cast<std::size_t>(k)), scratch, fusion, map, cfg, st);
+    cfg.map_config.deferred_crop = true;
+    for (int k = 0; k < n; ++k) {
+      const Packed& p = playback(clouds, static_cast<std::size_t>(k));
+      processOne(p, scratch, fusion, map, cfg, st);
+      map.maintain(p.robot);
+    }
     std::printf("BENCH perception.insert_mode.%s.%s filter_median_ms=%.2f insert_median_ms=%.2f insert_p95_ms=%.2f total_median_ms=%.2f\n",
                 v.name, size, quantile(st.filter, 0.5), quantile(st.insert, 0.5), quantile(st.insert, 0.95),
                 quantile(st.total, 0.5));
@@ -159,8 +182,10 @@ void compareModes(const char* size, const std::vector<Packed>& clouds) {
   }
 }
 
-void realTime(const char* size, const std::vector<Packed>& clouds, int num_clouds) {
+void realTime(const char* size, const std::vector<Packed>& clouds, int num_clouds, int interleave) {
   Pipeline cfg;
+  cfg.map_config.carve_interleave = interleave;
+  cfg.map_config.deferred_crop = true;  // as config/perception.yaml: crop after the map is out
   TerrainMap map(cfg.map_config);
   CloudFusion fusion(cfg.filter_config);
   struct Item {
@@ -207,34 +232,48 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
     processOne(*it.cloud, scratch, fusion, map, cfg, st, &out);
     pts.push_back(static_cast<double>(out));
     latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - it.released).count());
+    // Deferred maintenance, as the ElevationMapNodelet does after publishing.
+    const double crop_ms = map.maintain(it.cloud->robot);
+    if (crop_ms > 0.0) st.crop.push_back(crop_ms);
   }
   producer.join();
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   const double cpu = 100.0 * (cpuSeconds() - cpu0) / wall;
   std::printf("BENCH perception.latency.%s median_ms=%.2f p95_ms=%.2f dropped=%zu clouds=%d dropped_pct=%.1f cpu_pct=%.0f "
-              "points_in=%zu points_out_median=%.0f\n",
+              "points_in=%zu points_out_median=%.0f carve_interleave=%d\n",
               size, quantile(latency, 0.5), quantile(latency, 0.95), dropped, num_clouds,
-              100.0 * static_cast<double>(dropped) / num_clouds, cpu, clouds.front().points, quantile(pts, 0.5));
+              100.0 * static_cast<double>(dropped) / num_clouds, cpu, clouds.front().points, quantile(pts, 0.5),
+              interleave);
   std::printf("BENCH perception.stages.%s unpack_median_ms=%.2f filter_median_ms=%.2f filter_p95_ms=%.2f "
               "insert_median_ms=%.2f insert_p95_ms=%.2f crop_max_ms=%.2f grid_median_ms=%.2f total_p95_ms=%.2f "
-              "map_nodes=%zu map_mb=%.1f\n",
+              "cpu_median_ms=%.2f cpu_p95_ms=%.2f map_nodes=%zu map_mb=%.1f\n",
               size, quantile(st.unpack, 0.5), quantile(st.filter, 0.5), quantile(st.filter, 0.95),
               quantile(st.insert, 0.5), quantile(st.insert, 0.95), quantile(st.crop, 1.0), quantile(st.grid, 0.5),
-              quantile(st.total, 0.95), map.tree().size(), map.memoryBytes() / 1e6);
+              quantile(st.total, 0.95), quantile(st.cpu, 0.5), quantile(st.cpu, 0.95), map.tree().size(),
+              map.memoryBytes() / 1e6);
   std::fflush(stdout);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  bool quick = false;
+  for (int a = 1; a < argc; ++a) quick = quick || std::string(argv[a]) == "--quick";
   const int num = quick ? 150 : 600;
+  // Same as config/perception.yaml (terrain_map/carve_interleave); "--interleave N" overrides.
+  int interleave = kDefaultInterleave;
+  for (int a = 1; a + 1 < argc; ++a)
+    if (std::string(argv[a]) == "--interleave") interleave = std::stoi(argv[a + 1]);
   // 192 x 130 = 24,960 and 384 x 260 = 99,840 pixels.
   const std::vector<Packed> small = makeClouds(192, 130, 40);
   const std::vector<Packed> large = makeClouds(384, 260, 40);
-  compareModes("25k", small);
-  compareModes("100k", large);
-  realTime("25k", small, num);
-  realTime("100k", large, num);
+  bool modes = true;  // "--no-modes": only the real-time part (for profiling)
+  for (int a = 1; a < argc; ++a) modes = modes && std::string(argv[a]) != "--no-modes";
+  if (modes) {
+    compareModes("25k", small);
+    compareModes("100k", large);
+  }
+  realTime("25k", small, num, interleave);
+  realTime("100k", large, num, interleave);
   return 0;
 }

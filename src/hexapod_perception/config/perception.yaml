@@ -35,12 +35,15 @@ terrain_map:
   insert_mode: clipped_carve   # full_rays | discretized | clipped_carve (chosen by measurement)
   carve_free_space: true
   merge_stop_voxels: 8         # stop a ray after 8 voxels already carved by others (98 % of the voxels, 44 % of the steps)
+  carve_interleave: 2          # rays of every 2nd hit voxel per cloud, alternating (1 = all; bench: docs/perception.md)
+  free_cache: true             # skip misses on voxels known clamped free (exact, 1 MB bit set)
   max_range: 4.0        # [m]
   keep_half_size: 1.5   # [m] map kept in x-y around base_link
   band_min: -0.5        # [m] relative to base_link
   band_max: 0.2         # [m]
   crop_distance: 0.25   # [m]
   crop_every: 90        # [clouds]
+  deferred_crop: true   # crop + prune after /elevation_map is published, not inside the insertion
   prune_on_crop: true
   height_gain: 0.3
 

@@ -53,6 +53,7 @@ void TerrainMapConfig::validate() const {
   detail::requireRange("terrain_map.clamp_max", clamp_max, 0.501, 0.999);
   detail::requireRange("terrain_map.occupancy_threshold", occupancy_threshold, clamp_min, clamp_max);
   detail::requireRange("terrain_map.merge_stop_voxels", merge_stop_voxels, 0, 1000);
+  detail::requireRange("terrain_map.carve_interleave", carve_interleave, 1, 16);
   detail::requireRange("terrain_map.max_range", max_range, 0.1, 50.0);
   detail::requireRange("terrain_map.keep_half_size", keep_half_size, 0.5, 20.0);
   detail::requireRange("terrain_map.band_min", band_min, -5.0, 0.0);
@@ -134,7 +135,7 @@ std::size_t ColumnIndex::memoryBytes() const {
 // BoundedOcTree
 
 void BoundedOcTree::updateCached(const octomap::OcTreeKey& key, float delta, PathCache& cache,
-                                 bool& was_occupied, bool& is_occupied) {
+                                 bool& was_occupied, bool& is_occupied, float* log_odds) {
   bool root_fresh = false;
   if (root == nullptr) {
     root = new octomap::OcTreeNode();
@@ -168,6 +169,7 @@ void BoundedOcTree::updateCached(const octomap::OcTreeKey& key, float delta, Pat
         const float l = node->getLogOdds();
         if ((delta <= 0.f && l <= clamping_thres_min) || (delta >= 0.f && l >= clamping_thres_max)) {
           was_occupied = is_occupied = l >= occ_prob_thres_log;
+          if (log_odds) *log_odds = l;
           cache.key = key;
           cache.depth = d;
           cache.valid = true;
@@ -193,6 +195,7 @@ void BoundedOcTree::updateCached(const octomap::OcTreeKey& key, float delta, Pat
                         (delta >= 0.f && l >= clamping_thres_max)))
     updateNodeLogOdds(leaf, delta);
   is_occupied = leaf->getLogOdds() >= occ_prob_thres_log;
+  if (log_odds) *log_odds = leaf->getLogOdds();
 }
 
 std::size_t BoundedOcTree::cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min,
@@ -282,14 +285,27 @@ InsertStats TerrainMap::insert(const Cloud& points, const Eigen::Vector3f& senso
   stats.insert_ms = msSince(t0);
   ++insertions_;
   ++insertions_since_crop_;
-  if (!cropped_once_ || (robot - last_crop_center_).head<2>().norm() >= config_.crop_distance ||
-      insertions_since_crop_ >= static_cast<std::size_t>(config_.crop_every)) {
-    const auto t1 = Clock::now();
-    crop(robot);
-    stats.cropped = true;
-    stats.crop_ms = msSince(t1);
+  if (!config_.deferred_crop) {
+    stats.crop_ms = maintain(robot);
+    stats.cropped = stats.crop_ms > 0.0;
   }
   return stats;
+}
+
+void TerrainMap::clearFreeCache() {
+  if (!free_bits_.empty()) std::fill(free_bits_.begin(), free_bits_.end(), 0u);
+}
+
+bool TerrainMap::cropDue(const Eigen::Vector3f& robot) const {
+  return !cropped_once_ || (robot - last_crop_center_).head<2>().norm() >= config_.crop_distance ||
+         insertions_since_crop_ >= static_cast<std::size_t>(config_.crop_every);
+}
+
+double TerrainMap::maintain(const Eigen::Vector3f& robot) {
+  if (!cropDue(robot)) return 0.0;
+  const auto t1 = Clock::now();
+  crop(robot);
+  return std::max(1e-6, msSince(t1));
 }
 
 std::size_t TerrainMap::crop(const Eigen::Vector3f& robot) {
@@ -298,6 +314,7 @@ std::size_t TerrainMap::crop(const Eigen::Vector3f& robot) {
   const std::uint16_t ky0 = key(box.min.y()), ky1 = key(box.max.y());
   const std::size_t deleted = tree_.cropXY(kx0, kx1, ky0, ky1);
   columns_.cropXY(kx0, kx1, ky0, ky1);
+  clearFreeCache();  // deleted leaves would alias with new keys
   if (config_.prune_on_crop) tree_.prune();
   last_crop_center_ = robot;
   cropped_once_ = true;
@@ -308,14 +325,16 @@ std::size_t TerrainMap::crop(const Eigen::Vector3f& robot) {
 void TerrainMap::clear() {
   tree_.clear();
   columns_.clear();
+  clearFreeCache();
   cropped_once_ = false;
   insertions_since_crop_ = 0;
 }
 
 std::size_t TerrainMap::memoryBytes() const {
   return tree_.memoryUsage() + columns_.memoryBytes() +
-         (stamp_.capacity() + slot_.capacity()) * sizeof(std::uint32_t) +
-         hits_.capacity() * sizeof(Hit) + end_keys_.capacity() * sizeof(octomap::OcTreeKey);
+         stamp_.capacity() + slot_.capacity() * sizeof(std::uint32_t) +
+         hits_.capacity() * sizeof(Hit) + end_keys_.capacity() * sizeof(octomap::OcTreeKey) +
+         free_bits_.capacity() * sizeof(std::uint64_t);
 }
 
 void TerrainMap::insertOctomap(const Cloud& points, const Eigen::Vector3f& sensor_origin,
@@ -404,16 +423,12 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
   };
   const std::size_t nx = hi[0] - lo[0] + 1u, ny = hi[1] - lo[1] + 1u, nz = hi[2] - lo[2] + 1u;
   const std::size_t cells = nx * ny * nz;
-  if (stamp_.size() < cells) {
-    stamp_.resize(cells, 0u);
-    slot_.resize(cells, 0u);
-  }
-  if (generation_ >= 0x7ffffffeu) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
-    generation_ = 0;
-  }
-  ++generation_;
-  const std::uint32_t kFree = 2u * generation_, kHit = 2u * generation_ + 1u;
+  if (stamp_.size() < cells) stamp_.resize(cells);
+  if (slot_.size() < cells) slot_.resize(cells);
+  // One byte per cell (0 untouched, 1 free, 2 hit), cleared per cloud: a quarter of the memory
+  // traffic of a generation counter in the ray walk, which is bound by these random accesses.
+  std::fill(stamp_.begin(), stamp_.begin() + static_cast<std::ptrdiff_t>(cells), std::uint8_t{0});
+  constexpr std::uint8_t kFree = 1, kHit = 2;
   auto index = [&](unsigned x, unsigned y, unsigned z) { return (x * ny + y) * nz + z; };
 
   // 2. Hits: one per distinct voxel, with the mean height of its points.
@@ -442,7 +457,9 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
   if (config_.carve_free_space) {
     const int merge_stop = config_.merge_stop_voxels;
     Eigen::Vector3d s;
-    for (const Hit& h : hits_) {
+    const std::size_t stride = static_cast<std::size_t>(config_.carve_interleave);
+    for (std::size_t r = insertions_ % stride; r < hits_.size(); r += stride) {
+      const Hit& h = hits_[r];
       // One ray per distinct end voxel, to the mean of its points (discretised insertion).
       const octomap::OcTreeKey& ek = h.key;
       const Eigen::Vector3d e = (h.sum / static_cast<float>(h.n)).cast<double>();
@@ -484,8 +501,8 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
         t_max[a] += t_delta[a];
         if (cell[a] < 0 || cell[a] >= static_cast<int>(a == 0 ? nx : a == 1 ? ny : nz)) break;
         ++steps;
-        std::uint32_t& st = stamp_[index(cell[0], cell[1], cell[2])];
-        if (st == kFree || st == kHit) {
+        std::uint8_t& st = stamp_[index(cell[0], cell[1], cell[2])];
+        if (st != 0) {
           if (merge_stop > 0 && ++merged >= merge_stop) break;
         } else {
           st = kFree;
@@ -500,6 +517,24 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
 
   // 4. Write into the tree in x-y-z order through the cached path; mirror occupancy transitions.
   const float gain = static_cast<float>(config_.height_gain);
+  // The cache is indexed by key modulo its extent (256 x 256 x 128 voxels): it is forgotten
+  // whenever the kept box moved more than crop_distance in x-y or 0.5 m in z from where it was last
+  // cleared, so the keys alive in it span at most 2 (keep_half_size + crop_distance) / res + 1 cells
+  // in x-y and (band + 1 m) / res + 1 in z; usable only if that fits (true for the defaults: 176, 86).
+  const double res_cells_xy = 2.0 * (config_.keep_half_size + config_.crop_distance) / res + 2.0;
+  const double res_cells_z = (config_.band_max - config_.band_min + 1.0) / res + 2.0;
+  const bool use_cache = config_.free_cache && res_cells_xy <= 256.0 && res_cells_z <= 128.0;
+  const float clamp_min_log = tree_.getClampingThresMinLog();
+  if (use_cache) {
+    if (free_bits_.empty()) free_bits_.assign(kFreeBitWords, 0u);
+    const Eigen::Vector3f centre = 0.5f * (box.min + box.max);
+    if ((centre.head<2>() - free_bits_centre_.head<2>()).norm() > static_cast<float>(config_.crop_distance) ||
+        std::abs(centre.z() - free_bits_centre_.z()) > 0.5f) {
+      clearFreeCache();
+      free_bits_centre_ = centre;
+    }
+  }
+  std::size_t skipped = 0;
   BoundedOcTree::PathCache cache;
   bool was = false, is = false;
   std::size_t remaining = free_cells + hits_.size();
@@ -507,16 +542,23 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
     for (unsigned y = 0; y < ny && remaining > 0; ++y) {
       const std::size_t row = index(x, y, 0);
       for (unsigned z = 0; z < nz; ++z) {
-        const std::uint32_t st = stamp_[row + z];
-        if (st != kFree && st != kHit) continue;
+        const std::uint8_t st = stamp_[row + z];
+        if (st == 0) continue;
         --remaining;
         const octomap::OcTreeKey k(static_cast<std::uint16_t>(lo[0] + x),
                                    static_cast<std::uint16_t>(lo[1] + y),
                                    static_cast<std::uint16_t>(lo[2] + z));
         if (st == kFree) {
-          tree_.updateCached(k, miss_log_, cache, was, is);
+          if (use_cache && freeBit(k)) {
+            ++skipped;  // leaf already clamped free: the miss would not change it
+            continue;
+          }
+          float l = 0.f;
+          tree_.updateCached(k, miss_log_, cache, was, is, &l);
           if (was && !is) columns_.remove(k[0], k[1], k[2]);
+          if (use_cache && l <= clamp_min_log) setFreeBit(k);
         } else {
+          if (use_cache) clearFreeBit(k);
           tree_.updateCached(k, hit_log_, cache, was, is);
           if (is) {
             const Hit& h = hits_[slot_[row + z]];
@@ -529,6 +571,7 @@ void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& 
         }
       }
     }
+  stats.free_skipped = skipped;
 }
 
 }  // namespace hexapod_perception

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <iostream>
 #include <random>
@@ -305,9 +306,13 @@ TEST(ElevationGrid, MovingWindowKeepsWorldCellsConsistent) {
 }
 
 TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
-  for (const char* mode : {"clipped_carve", "discretized"}) {
+  int clouds_to_clear[2] = {0, 0};  // clipped_carve with carve_interleave 1 and 3
+  for (const auto& variant : {std::make_pair("clipped_carve", 1), std::make_pair("clipped_carve", 3),
+                              std::make_pair("discretized", 1)}) {
+    const char* mode = variant.first;
     Rig rig;
     rig.map_config.mode = insertModeFromString(mode);
+    rig.map_config.carve_interleave = variant.second;
     Scene with_box;
     const Box box{Eigen::Vector3d(0.45, -0.1, 0.0), Eigen::Vector3d(0.65, 0.1, 0.12)};
     with_box.boxes.push_back(box);
@@ -318,9 +323,15 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
     ElevationGrid g = grid(map, rig, kBase, 0.0);
     ASSERT_TRUE(g.cellOf(0.55, 0.0, i, j));
     ASSERT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
-    observe(Scene(), rig, kBase, 0.0, 30, map, fusion);  // box gone
-    g = grid(map, rig, kBase, 0.0);
-    EXPECT_NEAR(g.at(g.elevation, i, j), 0.0, 0.002) << mode;
+    int cleared = 0;
+    for (int k = 1; k <= 30; ++k) {  // box gone
+      observe(Scene(), rig, kBase, 0.0, 1, map, fusion);
+      g = grid(map, rig, kBase, 0.0);
+      if (cleared == 0 && std::abs(g.at(g.elevation, i, j)) <= 0.002) cleared = k;
+    }
+    EXPECT_NEAR(g.at(g.elevation, i, j), 0.0, 0.002) << mode << " interleave " << variant.second;
+    EXPECT_GT(cleared, 0);
+    if (variant.first == std::string("clipped_carve")) clouds_to_clear[variant.second == 1 ? 0 : 1] = cleared;
     // With carving off, the stale top stays: the clearing above is the carving's doing.
     rig.map_config.carve_free_space = false;
     TerrainMap raw(rig.map_config);
@@ -329,6 +340,59 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
     g = grid(raw, rig, kBase, 0.0);
     EXPECT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
   }
+  // Interleaved carving (a third of the rays per cloud) clears at most ~3x slower.
+  std::printf("clouds to clear the removed box: interleave 1: %d, interleave 3: %d\n", clouds_to_clear[0],
+              clouds_to_clear[1]);
+  EXPECT_LE(clouds_to_clear[1], 3 * clouds_to_clear[0] + 3);
+}
+
+// The clamped-free cache only skips updates that would not change the tree: a map with it and one
+// without, fed the same noisy clouds along a walk with crops, hold identical leaves and columns.
+TEST(TerrainMap, FreeCacheIsExact) {
+  Rig rig;
+  rig.cam.width = 64;
+  rig.cam.height = 48;
+  rig.map_config.keep_half_size = 1.0;
+  rig.map_config.deferred_crop = true;
+  TerrainMapConfig off = rig.map_config;
+  off.free_cache = false;
+  TerrainMap a(rig.map_config), b(off);
+  CloudFusion fa(rig.filter_config), fb(rig.filter_config);
+  Scene scene = test::stripsScene(0.5, 0.4, 6.0);
+  std::size_t skipped = 0;
+  for (int k = 0; k < 240; ++k) {
+    // Walk 1.2 m forward and back, and a box appears half way (hits on voxels carved free before).
+    if (k == 120) scene.boxes.push_back({Eigen::Vector3d(1.0, -0.2, 0.0), Eigen::Vector3d(1.2, 0.2, 0.2)});
+    const double x = k < 120 ? 0.01 * k : 0.01 * (240 - k);
+    const Eigen::Vector3d base(x, 0.0, 0.25);
+    std::mt19937 ra(k), rb(k);
+    const Eigen::Isometry3d cam = test::robotCameraPose(base, 0.0);
+    const Cloud ca = test::render(scene, rig.cam, cam, &ra), cb = test::render(scene, rig.cam, cam, &rb);
+    skipped += fa.process(ca, cam.cast<float>(), base.cast<float>(), a).insert.free_skipped;
+    EXPECT_EQ(fb.process(cb, cam.cast<float>(), base.cast<float>(), b).insert.free_skipped, 0u);
+    a.maintain(base.cast<float>());
+    b.maintain(base.cast<float>());
+    if (k % 40 == 39 || k == 239) {
+      ASSERT_EQ(a.tree().size(), b.tree().size()) << k;
+      std::size_t leaves = 0;
+      for (auto it = a.tree().begin_leafs(), end = a.tree().end_leafs(); it != end; ++it) {
+        const octomap::OcTreeNode* nb = b.tree().search(it.getKey(), it.getDepth());
+        ASSERT_NE(nb, nullptr) << k;
+        ASSERT_EQ(nb->getLogOdds(), it->getLogOdds()) << k;
+        ++leaves;
+      }
+      EXPECT_GT(leaves, 1000u);
+      ASSERT_EQ(a.columns().numCells(), b.columns().numCells()) << k;
+      a.columns().forEach([&](std::uint16_t kx, std::uint16_t ky, const ColumnCell& c) {
+        const auto* col = b.columns().column(kx, ky);
+        ASSERT_NE(col, nullptr);
+        bool found = false;
+        for (const ColumnCell& d : *col) found = found || (d.kz == c.kz && d.z == c.z);
+        EXPECT_TRUE(found);
+      });
+    }
+  }
+  EXPECT_GT(skipped, 10000u) << "the cache never skipped anything: the test would not test it";
 }
 
 TEST(TerrainMap, MergeStopCarvesNearlyAllOfTheFullTraversal) {
@@ -359,11 +423,15 @@ TEST(TerrainMap, MergeStopCarvesNearlyAllOfTheFullTraversal) {
   EXPECT_GE(last_cover, 0.97);
 }
 
-TEST(TerrainMap, MemoryStaysBoundedOverALongWalk) {
+// deferred: insert() never crops, TerrainMap::maintain() runs after each cloud (as the nodelets do
+// after publishing the grid).
+void longWalk(bool deferred) {
   Rig rig;
   rig.cam.width = 48;
   rig.cam.height = 36;
   rig.map_config.keep_half_size = 1.0;
+  rig.map_config.deferred_crop = deferred;
+  std::size_t crops = 0;
   const Scene scene = test::stripsScene(0.5, 0.4, 200.0);
   TerrainMap map(rig.map_config);
   CloudFusion fusion(rig.filter_config);
@@ -374,7 +442,15 @@ TEST(TerrainMap, MemoryStaysBoundedOverALongWalk) {
     const double s = 0.01 * k;
     const Eigen::Vector3d base(s, std::sin(0.1 * s), 0.25);
     const double yaw = std::atan(0.1 * std::cos(0.1 * s));
+    const bool due = map.cropDue(base.cast<float>());
     observe(scene, rig, base, yaw, 1, map, fusion);
+    if (deferred) {
+      EXPECT_EQ(map.cropDue(base.cast<float>()), due) << "insert() cropped although deferred, k = " << k;
+      const double ms = map.maintain(base.cast<float>());
+      EXPECT_EQ(ms > 0.0, due) << k;
+      EXPECT_FALSE(map.cropDue(base.cast<float>())) << k;
+      crops += ms > 0.0;
+    }
     if (k >= 500 && k < 1000) mem_early = std::max(mem_early, map.memoryBytes());
     if (k >= 1000) {
       mem_max_late = std::max(mem_max_late, map.memoryBytes());
@@ -397,7 +473,14 @@ TEST(TerrainMap, MemoryStaysBoundedOverALongWalk) {
   // the camera can see (<= 0.35 m) could not hold more leaves than this.
   const double bound = std::pow(2 * half / 0.02, 2) * (0.35 / 0.02) * 8.0 / 7.0;
   EXPECT_LT(static_cast<double>(nodes_max_late), bound);
+  // 100 m / crop_distance (0.25 m) = 400 crops by distance, plus the first.
+  if (deferred) {
+    EXPECT_NEAR(static_cast<double>(crops), 100.0 / rig.map_config.crop_distance, 20.0);
+  }
 }
+
+TEST(TerrainMap, MemoryStaysBoundedOverALongWalk) { longWalk(false); }
+TEST(TerrainMap, MemoryStaysBoundedOverALongWalkWithDeferredCrop) { longWalk(true); }
 
 TEST(EdgeDetector, StepAndUnknownPropagation) {
   ElevationGrid g;

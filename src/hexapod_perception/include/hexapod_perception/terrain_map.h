@@ -48,6 +48,15 @@ struct TerrainMapConfig {
   /// kClippedCarve only: stop walking a ray (from its end point back to the sensor) after this many
   /// consecutive voxels already carved by other rays in the same cloud; 0 = walk every ray fully.
   int merge_stop_voxels = 8;
+  /// kClippedCarve only: cloud k casts the free-space rays of every carve_interleave-th hit voxel,
+  /// starting at k mod carve_interleave (consecutive clouds at 30 Hz see nearly the same scene, so
+  /// n clouds together carve what one cloud carving every ray would; hits are always inserted).
+  /// 1 = every ray of every cloud.
+  int carve_interleave = 1;
+  /// kClippedCarve only: remember (one bit per voxel, 1 MB) which leaves are clamped free, and
+  /// skip their miss updates (which would not change them) without descending the tree. Exact:
+  /// the bit is cleared by any hit on the voxel, by crop() and clear(). false = always descend.
+  bool free_cache = true;
   double max_range = 4.0;    ///< rays longer than this are clipped (kFull/kDiscretized) [m]
   double keep_half_size = 1.5;  ///< half edge of the x-y box kept around the robot [m]; covers the
                                 ///< 2 x 1 m window 0.3 m ahead with 0.2 m to spare
@@ -56,6 +65,9 @@ struct TerrainMapConfig {
                              ///< body is stepped on, so nothing above it is inserted or carved)
   double crop_distance = 0.25;  ///< re-crop (and prune) when the robot moved this far [m]
   int crop_every = 90;       ///< ... or after this many insertions
+  /// true: insert() never crops; the caller runs maintain() off the latency path (after the map
+  /// has been published, in the idle time before the next cloud). false: insert() crops when due.
+  bool deferred_crop = false;
   double height_gain = 0.3;  ///< weight of a new cloud's voxel centroid in a voxel's height estimate
   /// Throws ConfigError naming the first bad parameter.
   void validate() const;
@@ -70,6 +82,7 @@ struct InsertStats {
   bool cropped = false;            ///< the map was cropped/pruned in this call
   double insert_ms = 0.0;          ///< tree update [ms]
   double crop_ms = 0.0;            ///< crop + prune [ms] (0 if not cropped)
+  std::size_t free_skipped = 0;    ///< misses skipped: voxel known clamped free (free_cache)
 };
 
 /// One occupied voxel in a column: its z key and its refined height (running mean of the cloud
@@ -129,8 +142,9 @@ class BoundedOcTree : public octomap::OcTree {
   /// without refreshing inner nodes (call updateInnerOccupancy() before reading them).
   /// Skips the descent below a pruned node already clamped in the update's direction.
   /// @param was_occupied,is_occupied leaf occupancy before/after the update
+  /// @param log_odds   if not null, receives the leaf's (or pruned ancestor's) log-odds after the update
   void updateCached(const octomap::OcTreeKey& key, float log_odds_delta, PathCache& cache,
-                    bool& was_occupied, bool& is_occupied);
+                    bool& was_occupied, bool& is_occupied, float* log_odds = nullptr);
   /// Deletes every node whose x-y footprint lies entirely outside the key box (inclusive bounds).
   /// Returns the number of deleted nodes.
   std::size_t cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min,
@@ -157,6 +171,12 @@ class TerrainMap {
   InsertStats insert(const Cloud& points, const Eigen::Vector3f& sensor_origin,
                      const Eigen::Vector3f& robot);
 
+  /// True if a crop is due (robot moved crop_distance since the last one, crop_every insertions,
+  /// or never cropped).
+  bool cropDue(const Eigen::Vector3f& robot) const;
+  /// Crops if due; returns the time it took [ms] (0 if nothing was due). With deferred_crop the
+  /// owner calls this after publishing the grid of the latest cloud.
+  double maintain(const Eigen::Vector3f& robot);
   /// Crops and prunes now (keeps keepBox(robot) in x-y). Returns nodes deleted.
   std::size_t crop(const Eigen::Vector3f& robot);
   /// Forgets everything.
@@ -191,7 +211,7 @@ class TerrainMap {
   bool cropped_once_ = false;
 
   // Reused carve buffers (kClippedCarve).
-  std::vector<std::uint32_t> stamp_;   ///< 2*gen = free this cloud, 2*gen+1 = hit this cloud
+  std::vector<std::uint8_t> stamp_;    ///< 0 untouched, 1 free, 2 hit (this cloud)
   std::vector<std::uint32_t> slot_;    ///< index into hits_ for hit cells
   struct Hit {
     octomap::OcTreeKey key;
@@ -200,7 +220,29 @@ class TerrainMap {
   };
   std::vector<Hit> hits_;
   std::vector<octomap::OcTreeKey> end_keys_;
-  std::uint32_t generation_ = 0;
+  // Clamped-free cache (free_cache): bit (kx mod 256, ky mod 256, kz mod 128); cleared on every
+  // crop and whenever the kept box moved away from free_bits_centre_ (insertClippedCarve), so no
+  // two keys alive in it share a bit.
+  static constexpr std::size_t kFreeBitWords = (256u * 256u * 128u) / 64u;
+  std::vector<std::uint64_t> free_bits_;
+  Eigen::Vector3f free_bits_centre_{0.f, 0.f, 0.f};
+  static std::size_t freeBitIndex(const octomap::OcTreeKey& k) {
+    return (static_cast<std::size_t>(k[0] & 255u) << 15) | (static_cast<std::size_t>(k[1] & 255u) << 7) |
+           (k[2] & 127u);
+  }
+  bool freeBit(const octomap::OcTreeKey& k) const {
+    const std::size_t i = freeBitIndex(k);
+    return (free_bits_[i >> 6] >> (i & 63)) & 1u;
+  }
+  void setFreeBit(const octomap::OcTreeKey& k) {
+    const std::size_t i = freeBitIndex(k);
+    free_bits_[i >> 6] |= std::uint64_t{1} << (i & 63);
+  }
+  void clearFreeBit(const octomap::OcTreeKey& k) {
+    const std::size_t i = freeBitIndex(k);
+    free_bits_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+  }
+  void clearFreeCache();
   octomap::Pointcloud scan_;  ///< reused for the OctoMap modes
 };
 

@@ -92,6 +92,16 @@ class ElevationMapNodelet : public nodelet::Nodelet {
       stamp = shared_->stamp;
     }
     publish(robot, yaw, stamp, false);
+    // Deferred map maintenance (crop + prune, 10-20 ms once per crop_distance walked): after the
+    // grid of this cloud is out, in the gap before the next cloud, so it is off the latency path.
+    if (shared_->map.config().deferred_crop) {
+      double ms = 0.0;
+      {
+        std::unique_lock<std::shared_mutex> lock(shared_->mutex);
+        ms = shared_->map.maintain(shared_->robot.cast<float>());
+      }
+      if (ms > 0.0) maintain_ms_.add(ms);
+    }
   }
 
   void onIdle(const ros::WallTimerEvent&) {
@@ -268,7 +278,8 @@ class ElevationMapNodelet : public nodelet::Nodelet {
                  kv("seconds_since_update", since), kv("extract_ms_median", extract_ms_.quantile(0.5)),
                  kv("extract_ms_p95", extract_ms_.quantile(0.95)), kv("publish_ms_p95", publish_ms_.quantile(0.95)),
                  kv("latency_ms_median", latency_ms_.quantile(0.5)), kv("latency_ms_p95", latency_ms_.quantile(0.95)),
-                 kv("known_fraction", known_fraction_), kv("clears", shared_->clears.load())};
+                 kv("known_fraction", known_fraction_), kv("clears", shared_->clears.load()),
+                 kv("crops", static_cast<double>(maintain_ms_.count())), kv("crop_ms_max", maintain_ms_.max())};
     arr->status.push_back(st);
     diag_pub_.publish(diagnostic_msgs::DiagnosticArrayConstPtr(arr));
   }
@@ -286,7 +297,7 @@ class ElevationMapNodelet : public nodelet::Nodelet {
   std::mutex stats_mutex_;
   std::size_t published_ = 0, idle_published_ = 0;
   double known_fraction_ = 0.0;
-  RollingStats extract_ms_, publish_ms_, latency_ms_;
+  RollingStats extract_ms_, publish_ms_, latency_ms_, maintain_ms_;
 };
 
 }  // namespace hexapod_perception

@@ -123,12 +123,15 @@ inline PerceptionParams loadParams(const ros::NodeHandle& nh) {
   m.mode = insertModeFromString(mode);
   get(nh, "terrain_map/carve_free_space", m.carve_free_space);
   getInt(nh, "terrain_map/merge_stop_voxels", m.merge_stop_voxels);
+  getInt(nh, "terrain_map/carve_interleave", m.carve_interleave);
+  get(nh, "terrain_map/free_cache", m.free_cache);
   get(nh, "terrain_map/max_range", m.max_range);
   get(nh, "terrain_map/keep_half_size", m.keep_half_size);
   get(nh, "terrain_map/band_min", m.band_min);
   get(nh, "terrain_map/band_max", m.band_max);
   get(nh, "terrain_map/crop_distance", m.crop_distance);
   getInt(nh, "terrain_map/crop_every", m.crop_every);
+  get(nh, "terrain_map/deferred_crop", m.deferred_crop);
   get(nh, "terrain_map/prune_on_crop", m.prune_on_crop);
   get(nh, "terrain_map/height_gain", m.height_gain);
 
