@@ -197,6 +197,7 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
   std::condition_variable cv;
   bool done = false;
   std::size_t dropped = 0;
+  std::vector<int> drop_at;  // release index of the clouds whose arrival pushed one out
   const double cpu0 = cpuSeconds();
   const auto wall0 = Clock::now();
   std::thread producer([&] {
@@ -207,6 +208,7 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
       if (queue.size() >= 2) {
         queue.pop_front();
         ++dropped;
+        drop_at.push_back(k);
       }
       queue.push_back({&playback(clouds, static_cast<std::size_t>(k)), Clock::now()});
       cv.notify_one();
@@ -251,6 +253,11 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
               quantile(st.insert, 0.5), quantile(st.insert, 0.95), quantile(st.crop, 1.0), quantile(st.grid, 0.5),
               quantile(st.total, 0.95), quantile(st.cpu, 0.5), quantile(st.cpu, 0.95), map.tree().size(),
               map.memoryBytes() / 1e6);
+  const std::size_t worst = static_cast<std::size_t>(std::max_element(latency.begin(), latency.end()) - latency.begin());
+  std::printf("# %s: max latency %.1f ms at processed cloud %zu (total %.1f ms, insert %.1f ms); drops at releases:",
+              size, latency[worst], worst, st.total[worst], st.insert[worst]);
+  for (int k : drop_at) std::printf(" %d", k);
+  std::printf("\n");
   std::fflush(stdout);
 }
 
