@@ -2,8 +2,9 @@
 /// @file cloud_filter.h
 /// @brief Depth-cloud pre-processing of paper Section 3.2 ("spliced and filtered ... compressed,
 ///        sampled"): NaN removal, depth-range limit, transform into the map frame, crop to the map
-///        region and height band around the robot, voxel down-sampling at the map resolution.
-///        Every stage is a PCL filter; this class only orders them and reuses the buffers.
+///        region and height band around the robot, removal of the robot's own legs (self-filter,
+///        capsules in the map frame), voxel down-sampling at the map resolution.
+///        Every stage but the self-filter is a PCL filter; this class orders them and reuses the buffers.
 #include <cstddef>
 #include <algorithm>
 #include <cstdint>

@@ -13,6 +13,10 @@
 ///                    early where they merge with already carved rays, and written into the tree
 ///                    in spatial order through a cached root-to-leaf path (no per-voxel descent
 ///                    from the root, no per-update inner-node refresh).
+///                    Misses on voxels known to be clamped free are skipped (exact bit cache),
+///                    and with carve_interleave n a cloud casts 1/n of the rays (alternating).
+/// The crop to the kept box runs inside insert() or, with deferred_crop, in maintain() after the
+/// caller has published the grid (off the latency path).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
