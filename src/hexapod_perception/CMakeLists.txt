@@ -21,7 +21,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs
                  diagnostic_msgs std_srvs roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
   DEPENDS EIGEN3 OCTOMAP PCL)

@@ -8,13 +8,10 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
+# hexapod_perception for its ElevationMap message (a catkin component, so that catkin_make, where the
+# header is generated in the same build, orders the targets through catkin_EXPORTED_TARGETS).
 find_package(catkin REQUIRED COMPONENTS
-  message_generation std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib)
-# Only hexapod_perception's message headers are used (ElevationMap). Finding it as a catkin component
-# would also pull its libraries, which fails whenever that package is rebuilt concurrently; its headers
-# are all we need (package.xml still orders the build after it).
-find_path(HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR hexapod_perception/ElevationMap.h
-  PATHS ${CMAKE_PREFIX_PATH} PATH_SUFFIXES include REQUIRED)
+  message_generation std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib hexapod_perception)
 find_package(Eigen3 REQUIRED)
 find_package(NLopt REQUIRED)  # Debian libnlopt-cxx-dev: imported target NLopt::nlopt_cxx
 
@@ -45,7 +42,7 @@ endif()
 
 # ---------------------------------------------------------------- ROS layer (nodelet)
 add_library(${PROJECT_NAME}_nodelet src/nodelets/foothold_planner_nodelet.cpp src/ros/conversions.cpp)
-target_include_directories(${PROJECT_NAME}_nodelet PUBLIC include ${catkin_INCLUDE_DIRS} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+target_include_directories(${PROJECT_NAME}_nodelet PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -74,13 +71,13 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(${PROJECT_NAME}_conversions_test test/conversions_test.cpp)
   target_include_directories(${PROJECT_NAME}_conversions_test PRIVATE include ${catkin_INCLUDE_DIRS}
-    ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+   )
   target_link_libraries(${PROJECT_NAME}_conversions_test ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES} gtest_main)
   add_dependencies(${PROJECT_NAME}_conversions_test ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
   add_rostest_gtest(${PROJECT_NAME}_nodelet_rostest test/planner_nodelet.test test/planner_nodelet_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_nodelet_rostest PRIVATE include ${catkin_INCLUDE_DIRS}
-    ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+   )
   target_link_libraries(${PROJECT_NAME}_nodelet_rostest ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
     ${catkin_LIBRARIES} gtest)
   add_dependencies(${PROJECT_NAME}_nodelet_rostest ${${PROJECT_NAME}_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelet)
