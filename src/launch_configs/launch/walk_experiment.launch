@@ -5,6 +5,7 @@
   <arg name="blind" default="false"/>
   <arg name="perception" default="$(eval not arg('blind'))"/>
   <arg name="rviz" default="false"/>
+  <arg name="lockstep" default="true"/>
   <arg name="output" default="$(env PWD)/walk_experiment.json"/>
   <arg name="label" default=""/>
   <arg name="speed" default="0.15"/>
@@ -16,6 +17,7 @@
     <arg name="blind" value="$(arg blind)"/>
     <arg name="perception" value="$(arg perception)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
   </include>
   <node pkg="launch_configs" type="walk_experiment" name="walk_experiment" required="true" output="screen">
     <param name="terrain" value="$(arg terrain)"/>

@@ -204,11 +204,14 @@ def main():
     p.add_argument("--first-seed", type=int, default=1)
     p.add_argument("--modes", default="blind,optimised")
     p.add_argument("--speed", type=float, default=0.15)
-    p.add_argument("--distance", type=float, default=2.4)
+    p.add_argument("--distance", type=float, default=None,
+                   help="walking distance [m] (default 4.5: the whole strips course; 2.4 with --demo)")
     p.add_argument("--sim-timeout", type=float, default=60.0, help="sim seconds allowed for the walk")
     p.add_argument("--wall-timeout", type=float, default=600.0)
     p.add_argument("--demo", action="store_true", help="one optimised run with rviz snapshots, one blind run")
     args = p.parse_args()
+    if args.distance is None:
+        args.distance = 2.4 if args.demo else 4.5
     if args.terrain is None:
         args.terrain = os.path.join(share_dir("hexapod_sim"), "config", "terrains", "strips.yaml")
     args.out = os.path.abspath(args.out)  # nodes run with ~/.ros as their working directory
