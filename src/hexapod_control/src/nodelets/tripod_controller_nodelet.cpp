@@ -405,6 +405,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     });
     for (int i : stance) poly.points.push_back(toPoint(legs[i].foot));
     if (!stance.empty()) poly.points.push_back(toPoint(legs[stance.front()].foot));
+    // rviz flags degenerate markers (line strips under two points, empty lists, zero-length arrows) as
+    // errors: delete those instead of sending them.
+    if (poly.points.size() < 2) poly.action = visualization_msgs::Marker::DELETE;
     arr.markers.push_back(poly);
     auto targets = base(1, visualization_msgs::Marker::SPHERE_LIST, "targets");
     targets.scale.x = targets.scale.y = targets.scale.z = 0.03;
@@ -413,6 +416,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     targets.color.a = 1.0;
     for (const auto& l : legs)
       if (l.mode != Controller::LegMode::kStance) targets.points.push_back(toPoint(l.target));
+    if (targets.points.empty()) targets.action = visualization_msgs::Marker::DELETE;
     arr.markers.push_back(targets);
     for (int i = 0; i < robot_.numLegs(); ++i) {
       const auto& l = legs[i];
@@ -420,7 +424,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       traj.scale.x = 0.005;
       traj.color.r = 1.0;
       traj.color.g = 0.5;
-      traj.color.a = l.mode == Controller::LegMode::kStance ? 0.0 : 1.0;
+      traj.color.a = 1.0;
+      if (l.mode == Controller::LegMode::kStance) traj.action = visualization_msgs::Marker::DELETE;
       for (int k = 0; k <= 20; ++k) {
         Eigen::Vector3d p, v;
         l.trajectory.evaluate(l.trajectory.duration() * k / 20.0, p, v);
@@ -431,7 +436,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       grf.scale.x = 0.01;
       grf.scale.y = 0.02;
       grf.color.b = 1.0;
-      grf.color.a = l.force.norm() > 1e-6 ? 1.0 : 0.0;
+      grf.color.a = 1.0;
+      if (l.force.norm() < 1.0) grf.action = visualization_msgs::Marker::DELETE;  // under 1 N: nothing to draw
       grf.points.push_back(toPoint(l.foot));
       grf.points.push_back(toPoint(l.foot + l.force / 400.0));  // 400 N per metre
       arr.markers.push_back(grf);
