@@ -18,19 +18,13 @@
 
 #include "hexapod_perception/cloud_fusion.h"
 #include "hexapod_perception/ros/map_registry.h"
+#include "hexapod_perception/ros/diagnostics.h"
 #include "hexapod_perception/ros/params.h"
 
 namespace hexapod_perception {
 
 namespace {
-diagnostic_msgs::KeyValue kv(const std::string& k, double v) {
-  diagnostic_msgs::KeyValue x;
-  x.key = k;
-  std::ostringstream os;
-  os << v;
-  x.value = os.str();
-  return x;
-}
+using ros_layer::keyValue;
 const char* reasonName(tf2_ros::FilterFailureReason r) {
   switch (r) {
     case tf2_ros::filter_failure_reasons::OutTheBack: return "older than the TF buffer";
@@ -240,17 +234,17 @@ class CloudFusionNodelet : public nodelet::Nodelet {
     dropped_reported_ = dropped_;
     empty_reported_ = empty_;
     malformed_reported_ = malformed_;
-    st.values = {kv("clouds_received", received_), kv("clouds_fused", fused_), kv("clouds_dropped", dropped_),
-                 kv("clouds_empty", empty_), kv("clouds_malformed", malformed_),
-                 kv("seconds_since_cloud", since), kv("points_in", points_in_), kv("points_out", points_out_),
-                 kv("points_self_filtered", points_self_), kv("self_filter_frames_missing", self_missing_),
-                 kv("clouds_waiting_for_self_filter_tf", waiting_self_),
-                 kv("unpack_ms_median", unpack_ms_.quantile(0.5)), kv("filter_ms_median", filter_ms_.quantile(0.5)),
-                 kv("filter_ms_p95", filter_ms_.quantile(0.95)), kv("insert_ms_median", insert_ms_.quantile(0.5)),
-                 kv("insert_ms_p95", insert_ms_.quantile(0.95)), kv("crop_ms_max", crop_ms_.max()),
-                 kv("fusion_ms_p95", total_ms_.quantile(0.95)), kv("tf_wait_ms_median", tf_wait_ms_.quantile(0.5)),
-                 kv("tf_wait_ms_max", tf_wait_ms_.max()), kv("map_nodes", static_cast<double>(tree_nodes)),
-                 kv("map_bytes", static_cast<double>(mem))};
+    st.values = {keyValue("clouds_received", received_), keyValue("clouds_fused", fused_), keyValue("clouds_dropped", dropped_),
+                 keyValue("clouds_empty", empty_), keyValue("clouds_malformed", malformed_),
+                 keyValue("seconds_since_cloud", since), keyValue("points_in", points_in_), keyValue("points_out", points_out_),
+                 keyValue("points_self_filtered", points_self_), keyValue("self_filter_frames_missing", self_missing_),
+                 keyValue("clouds_waiting_for_self_filter_tf", waiting_self_),
+                 keyValue("unpack_ms_median", unpack_ms_.quantile(0.5)), keyValue("filter_ms_median", filter_ms_.quantile(0.5)),
+                 keyValue("filter_ms_p95", filter_ms_.quantile(0.95)), keyValue("insert_ms_median", insert_ms_.quantile(0.5)),
+                 keyValue("insert_ms_p95", insert_ms_.quantile(0.95)), keyValue("crop_ms_max", crop_ms_.max()),
+                 keyValue("fusion_ms_p95", total_ms_.quantile(0.95)), keyValue("tf_wait_ms_median", tf_wait_ms_.quantile(0.5)),
+                 keyValue("tf_wait_ms_max", tf_wait_ms_.max()), keyValue("map_nodes", static_cast<double>(tree_nodes)),
+                 keyValue("map_bytes", static_cast<double>(mem))};
     arr->status.push_back(st);
     diag_pub_.publish(diagnostic_msgs::DiagnosticArrayConstPtr(arr));
   }

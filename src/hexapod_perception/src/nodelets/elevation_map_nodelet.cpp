@@ -26,19 +26,13 @@
 #include "hexapod_perception/cloud_fusion.h"
 #include "hexapod_perception/elevation_grid.h"
 #include "hexapod_perception/ros/map_registry.h"
+#include "hexapod_perception/ros/diagnostics.h"
 #include "hexapod_perception/ros/params.h"
 
 namespace hexapod_perception {
 
 namespace {
-diagnostic_msgs::KeyValue kv(const std::string& k, double v) {
-  diagnostic_msgs::KeyValue x;
-  x.key = k;
-  std::ostringstream os;
-  os << v;
-  x.value = os.str();
-  return x;
-}
+using ros_layer::keyValue;
 /// Jet colour map of t in [0, 1] packed as PCL's float rgb.
 float jet(double t) {
   t = std::min(1.0, std::max(0.0, t));
@@ -274,12 +268,12 @@ class ElevationMapNodelet : public nodelet::Nodelet {
     st.level = stale ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
     st.message = stale ? "no map update for " + std::to_string(std::max(0.0, since)) + " s: re-publishing at the idle rate"
                        : "publishing at the camera rate";
-    st.values = {kv("maps_published", published_), kv("maps_idle", idle_published_),
-                 kv("seconds_since_update", since), kv("extract_ms_median", extract_ms_.quantile(0.5)),
-                 kv("extract_ms_p95", extract_ms_.quantile(0.95)), kv("publish_ms_p95", publish_ms_.quantile(0.95)),
-                 kv("latency_ms_median", latency_ms_.quantile(0.5)), kv("latency_ms_p95", latency_ms_.quantile(0.95)),
-                 kv("known_fraction", known_fraction_), kv("clears", shared_->clears.load()),
-                 kv("crops", static_cast<double>(maintain_ms_.count())), kv("crop_ms_max", maintain_ms_.max())};
+    st.values = {keyValue("maps_published", published_), keyValue("maps_idle", idle_published_),
+                 keyValue("seconds_since_update", since), keyValue("extract_ms_median", extract_ms_.quantile(0.5)),
+                 keyValue("extract_ms_p95", extract_ms_.quantile(0.95)), keyValue("publish_ms_p95", publish_ms_.quantile(0.95)),
+                 keyValue("latency_ms_median", latency_ms_.quantile(0.5)), keyValue("latency_ms_p95", latency_ms_.quantile(0.95)),
+                 keyValue("known_fraction", known_fraction_), keyValue("clears", shared_->clears.load()),
+                 keyValue("crops", static_cast<double>(maintain_ms_.count())), keyValue("crop_ms_max", maintain_ms_.max())};
     arr->status.push_back(st);
     diag_pub_.publish(diagnostic_msgs::DiagnosticArrayConstPtr(arr));
   }
