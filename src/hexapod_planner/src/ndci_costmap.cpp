@@ -15,6 +15,24 @@ void failRange(const char* name, double value, const char* range) {
   s << "NdciConfig: " << name << " = " << value << " is outside the allowed range " << range;
   throw std::invalid_argument(s.str());
 }
+
+/// One axis of the separable kernel: w_k = cos^2(a_k) and dw_k/dx = -2 cos(a_k) sin(a_k) k for the n cells
+/// of the support, with phases a_k = a0 - k * step, stepped by the angle-addition recurrence
+/// (cos_step, sin_step = cos/sin of the step) instead of one cos/sin per cell; k = pi / (2 sigma r).
+inline void axisKernel(double a0, int n, double cos_step, double sin_step, double k, double* w, double* dw,
+                       double& sum_w, double& sum_dw) {
+  double c = std::cos(a0);
+  double s = std::sin(a0);
+  for (int i = 0; i < n; ++i) {
+    w[i] = c * c;
+    dw[i] = -2.0 * c * s * k;
+    sum_w += w[i];
+    sum_dw += dw[i];
+    const double c_next = c * cos_step + s * sin_step;
+    s = s * cos_step - c * sin_step;
+    c = c_next;
+  }
+}
 }  // namespace
 
 void NdciConfig::validate() const {
@@ -80,34 +98,8 @@ double NdciCostmap::evaluate(double x, double y, double* gx, double* gy) const {
   // from cell to cell (angle-addition recurrence instead of one cos/sin per cell).
   double wx[kMaxSupport], dwx[kMaxSupport], wy[kMaxSupport], dwy[kMaxSupport];
   double sum_wx = 0.0, sum_dwx = 0.0, sum_wy = 0.0, sum_dwy = 0.0;
-  {
-    const double a0 = (M_PI / (2.0 * sx_)) * (u - i_min);
-    double c = std::cos(a0);
-    double s = std::sin(a0);
-    for (int k = 0; k < nx; ++k) {
-      wx[k] = c * c;
-      dwx[k] = -2.0 * c * s * kx_;
-      sum_wx += wx[k];
-      sum_dwx += dwx[k];
-      const double c_next = c * cdx_ + s * sdx_;
-      s = s * cdx_ - c * sdx_;
-      c = c_next;
-    }
-  }
-  {
-    const double a0 = (M_PI / (2.0 * sy_)) * (v - j_min);
-    double c = std::cos(a0);
-    double s = std::sin(a0);
-    for (int k = 0; k < ny; ++k) {
-      wy[k] = c * c;
-      dwy[k] = -2.0 * c * s * ky_;
-      sum_wy += wy[k];
-      sum_dwy += dwy[k];
-      const double c_next = c * cdy_ + s * sdy_;
-      s = s * cdy_ - c * sdy_;
-      c = c_next;
-    }
-  }
+  axisKernel((M_PI / (2.0 * sx_)) * (u - i_min), nx, cdx_, sdx_, kx_, wx, dwx, sum_wx, sum_dwx);
+  axisKernel((M_PI / (2.0 * sy_)) * (v - j_min), ny, cdy_, sdy_, ky_, wy, dwy, sum_wy, sum_dwy);
 
   // Value-weighted sums N = sum d w, dN/dx, dN/dy (Eq. 1-2 with d_ij weighting each kernel).
   double n = 0.0, nxd = 0.0, nyd = 0.0;
