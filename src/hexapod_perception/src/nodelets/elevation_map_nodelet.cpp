@@ -76,16 +76,8 @@ class ElevationMapNodelet : public nodelet::Nodelet {
 
   void onUpdate(const std_msgs::HeaderConstPtr&) {
     last_update_ = ros::WallTime::now();
-    Eigen::Vector3d robot;
-    double yaw;
-    ros::Time stamp;
-    {
-      std::shared_lock<std::shared_mutex> lock(shared_->mutex);
-      robot = shared_->robot;
-      yaw = shared_->yaw;
-      stamp = shared_->stamp;
-    }
-    publish(robot, yaw, stamp, false);
+    const RobotSnapshot r = snapshot();
+    publish(r.position, r.yaw, r.stamp, false);
     // Deferred map maintenance (crop + prune, 10-20 ms once per crop_distance walked): after the
     // grid of this cloud is out, in the gap before the next cloud, so it is off the latency path.
     if (shared_->map.config().deferred_crop) {
@@ -100,18 +92,11 @@ class ElevationMapNodelet : public nodelet::Nodelet {
 
   void onIdle(const ros::WallTimerEvent&) {
     if (!last_update_.isZero() && (ros::WallTime::now() - last_update_).toSec() < params_.stale_timeout) return;
-    Eigen::Vector3d robot;
-    double yaw;
-    ros::Time stamp;
-    {
-      std::shared_lock<std::shared_mutex> lock(shared_->mutex);
-      robot = shared_->robot;
-      yaw = shared_->yaw;
-      stamp = shared_->stamp;
-      if (!shared_->has_data && shared_->map.numInsertions() == 0 && stamp.isZero()) {
-        // Nothing fused yet: still follow the robot so consumers get an all-unknown grid.
-      }
-    }
+    // With nothing fused yet this still follows the robot, so consumers get an all-unknown grid.
+    const RobotSnapshot r = snapshot();
+    Eigen::Vector3d robot = r.position;
+    double yaw = r.yaw;
+    const ros::Time stamp = r.stamp;
     try {
       const Eigen::Isometry3d T = tf2::transformToEigen(tf_buffer_->lookupTransform(params_.map_frame, params_.robot_frame, ros::Time(0)));
       robot = T.translation();
@@ -126,6 +111,17 @@ class ElevationMapNodelet : public nodelet::Nodelet {
       ++idle_published_;
     }
     publish(robot, yaw, stamp, true);
+  }
+
+  /// The robot pose and stamp of the newest fused cloud, read under the map's lock.
+  struct RobotSnapshot {
+    Eigen::Vector3d position;
+    double yaw;
+    ros::Time stamp;
+  };
+  RobotSnapshot snapshot() const {
+    std::shared_lock<std::shared_mutex> lock(shared_->mutex);
+    return {shared_->robot, shared_->yaw, shared_->stamp};
   }
 
   void publish(const Eigen::Vector3d& robot, double yaw, const ros::Time& stamp, bool idle) {
