@@ -87,18 +87,7 @@ int main() {
     Controller::Config cfg;
     cfg.stand_up_duration = 0.0;
     Controller c(robot, cfg);
-    RobotState s;
-    s.position = Eigen::Vector3d(0, 0, cfg.body.body_height);
-    s.q.setZero(robot.numJoints());
-    s.qd.setZero(robot.numJoints());
-    s.contacts.resize(robot.numLegs());
-    for (int i = 0; i < robot.numLegs(); ++i) {
-      Eigen::Vector3d q;
-      c.kinematics(i).inverse(c.nominalFoot(i) - robot.legs[i].hip_position, q);
-      s.q.segment<3>(3 * i) = q;
-      s.contacts[i].in_contact = true;
-      s.contacts[i].normal_force = 40.0;
-    }
+    RobotState s = c.nominalStandingState();
     VelocityCommand v;
     v.vx = 0.2;
     std::vector<double> us;

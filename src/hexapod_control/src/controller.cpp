@@ -69,6 +69,22 @@ Eigen::Vector3d Controller::nominalFoot(int leg) const {
   return p;
 }
 
+RobotState Controller::nominalStandingState(double normal_force) const {
+  RobotState s;
+  s.position = Eigen::Vector3d(0, 0, config_.body.body_height);
+  s.q.setZero(robot_.numJoints());
+  s.qd.setZero(robot_.numJoints());
+  s.contacts.resize(robot_.numLegs());
+  for (int i = 0; i < robot_.numLegs(); ++i) {
+    Eigen::Vector3d q;
+    kin_[i].inverse(nominalFoot(i) - robot_.legs[i].hip_position, q);
+    s.q.segment<3>(3 * i) = q;
+    s.contacts[i].in_contact = true;
+    s.contacts[i].normal_force = normal_force;
+  }
+  return s;
+}
+
 int Controller::groupOf(const std::vector<int>& legs) const {
   for (int g = 0; g < 2; ++g) {
     std::vector<int> a = robot_.tripod_groups[g], b = legs;

@@ -11,22 +11,7 @@ using hexapod_control::RobotState;
 using hexapod_control::VelocityCommand;
 
 namespace {
-RobotState nominalState(const Controller& c) {
-  const auto& robot = hexapod_control::test::robot();
-  RobotState s;
-  s.position = Eigen::Vector3d(0, 0, 0.25);
-  s.q.setZero(robot.numJoints());
-  s.qd.setZero(robot.numJoints());
-  s.contacts.resize(robot.numLegs());
-  for (int i = 0; i < robot.numLegs(); ++i) {
-    Eigen::Vector3d q;
-    c.kinematics(i).inverse(c.nominalFoot(i) - robot.legs[i].hip_position, q);
-    s.q.segment<3>(3 * i) = q;
-    s.contacts[i].in_contact = true;
-    s.contacts[i].normal_force = 40;
-  }
-  return s;
-}
+RobotState nominalState(const Controller& c) { return c.nominalStandingState(); }
 }  // namespace
 
 TEST(Controller, StandsUpToTheNominalStance) {

@@ -106,6 +106,9 @@ class Controller {
   const LegKinematics& kinematics(int leg) const { return kin_[leg]; }
   /// Nominal foot position of a leg in the body frame (Eq. 3's {B}p_hip interpretation) [m].
   Eigen::Vector3d nominalFoot(int leg) const;
+  /// A measured state of the robot standing still in the nominal stance at the configured body height,
+  /// level at the odom origin, every foot in contact with `normal_force` [N] (tests, benchmarks, start-up).
+  RobotState nominalStandingState(double normal_force = 40.0) const;
   /// Velocity command after clamping (the last update's).
   const VelocityCommand& clampedCommand() const { return cmd_; }
 
