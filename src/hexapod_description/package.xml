@@ -14,6 +14,7 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <depend>eigen</depend>

@@ -17,6 +17,8 @@
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>tf2_ros</depend>
   <depend>hexapod_description</depend>
   <depend>eigen</depend>
@@ -26,4 +28,7 @@
   <depend>embree</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

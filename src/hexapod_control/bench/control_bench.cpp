@@ -121,24 +121,27 @@ int main() {
   }
 #endif
 
-  // ---- ROS lockstep loop: roslaunch bullet_sim + the nodelet + a probe on a private master port ----
+  // ---- ROS lockstep loop: roslaunch bullet_sim + the nodelet + a probe on a private master port, with the
+  // simulator in the controller's nodelet manager (as in the stack), then in a process of its own (TCP) ----
   if (std::system("rospack find hexapod_sim > /dev/null 2>&1") == 0) {
-    const int port = 20000 + static_cast<int>(getpid() % 20000);
-    const std::string cmd = "ROS_MASTER_URI=http://localhost:" + std::to_string(port) +
-                            " timeout 150 roslaunch -p " + std::to_string(port) +
-                            " --no-summary hexapod_control lockstep_bench.launch 2>/dev/null";
-    FILE* p = popen(cmd.c_str(), "r");
-    bool printed = false;
-    if (p) {
-      char line[512];
-      while (fgets(line, sizeof line, p))
-        if (std::string(line).rfind("BENCH ", 0) == 0) {
-          std::fputs(line, stdout);
-          printed = true;
-        }
-      pclose(p);
+    for (const std::string args : {"", " manager:= bench_name:=control.lockstep.tcp"}) {
+      const int port = 20000 + static_cast<int>(getpid() % 20000);
+      const std::string cmd = "ROS_MASTER_URI=http://localhost:" + std::to_string(port) +
+                              " timeout 150 roslaunch -p " + std::to_string(port) +
+                              " --no-summary hexapod_control lockstep_bench.launch" + args + " 2>/dev/null";
+      FILE* p = popen(cmd.c_str(), "r");
+      bool printed = false;
+      if (p) {
+        char line[512];
+        while (fgets(line, sizeof line, p))
+          if (std::string(line).rfind("BENCH ", 0) == 0) {
+            std::fputs(line, stdout);
+            printed = true;
+          }
+        pclose(p);
+      }
+      if (!printed) std::fprintf(stderr, "hexapod_control_bench: the ROS lockstep run (%s) printed no result\n", args.c_str());
     }
-    if (!printed) std::fprintf(stderr, "hexapod_control_bench: the ROS lockstep run printed no result\n");
   } else {
     std::fprintf(stderr, "hexapod_control_bench: hexapod_sim not on ROS_PACKAGE_PATH: no lockstep figure\n");
   }

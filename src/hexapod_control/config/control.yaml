@@ -59,10 +59,10 @@ controller:
   teleport_distance: 0.15   # [m] body jump in one tick (sim reset/load_terrain) -> restart with a stand-up
 node:
   stale_timeout: 0.1        # [s] sim time: IMU / odometry older than this -> damping stance
-  joint_state_timeout: 0.5  # [s] wall time without /joint_states while running -> damping command
-  wait_for_imu: true        # lockstep: a tick runs when joint states, contacts and the IMU of that stamp arrived
-  odom_period_ticks: 5      # /ground_truth/odom comes every N ticks (sim default 200 Hz); 0: never wait
-  sync_wait: 0.02           # [s] wall: a tick whose IMU/odometry has not come by then runs without it
+  low_state_timeout: 0.5    # [s] wall time without /low_state while running -> damping command
+  odom_period_ticks: 5      # lockstep: /ground_truth/odom comes every N ticks (sim default 200 Hz) and those
+                            # ticks wait for it; 0: never wait
+  sync_wait: 0.02           # [s] wall: a tick whose odometry has not come by then runs without it
   plan_deadline: 0.15       # [s] after the lift-off: later plans are ignored (blind step)
   max_adjustment: 0.0       # Delta h_lim sent with each request; <= 0: the planner's default
   use_elevation_map: true   # Eq. 3 heights from /elevation_map when it covers the foothold

@@ -2,8 +2,8 @@
 #include "hexapod_control/leg_kinematics.h"
 
 #include <hexapod_control/GaitState.h>
-#include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
+#include <hexapod_description/LowState.h>
 #include <hexapod_description/robot_description.h>
 #include <hexapod_planner/FootholdPlan.h>
 #include <hexapod_planner/FootholdRequest.h>
@@ -14,8 +14,6 @@
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/JointState.h>
 
 #include <condition_variable>
 #include <limits>
@@ -36,9 +34,7 @@ class FakeSim {
       for (int j = 0; j < 3; ++j) q_[3 * i + j] = q[j];
     }
     clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    js_ = nh.advertise<sensor_msgs::JointState>("/joint_states", 10);
-    fc_ = nh.advertise<hexapod_description::FootContactArray>("/foot_contacts", 10);
-    imu_ = nh.advertise<sensor_msgs::Imu>("/imu/data", 10);
+    low_ = nh.advertise<hexapod_description::LowState>("/low_state", 10);
     odom_ = nh.advertise<nav_msgs::Odometry>("/ground_truth/odom", 10);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
     cmd_sub_ = nh.subscribe("/joint_command", 100, &FakeSim::onCommand, this);
@@ -86,8 +82,7 @@ class FakeSim {
   }
 
   bool connected() const {
-    return js_.getNumSubscribers() > 0 && fc_.getNumSubscribers() > 0 && imu_.getNumSubscribers() > 0 &&
-           odom_.getNumSubscribers() > 0 && cmd_sub_.getNumPublishers() > 0 && cmd_vel_.getNumSubscribers() > 0;
+    return low_.getNumSubscribers() > 0 && odom_.getNumSubscribers() > 0 && cmd_sub_.getNumPublishers() > 0 && cmd_vel_.getNumSubscribers() > 0;
   }
 
   /// Publishes tick k (odom only when `with_odom`), waits for the answer. Returns false on timeout.
@@ -96,29 +91,26 @@ class FakeSim {
     rosgraph_msgs::Clock c;
     c.clock = stamp;
     clock_.publish(c);
-    sensor_msgs::JointState js;
-    js.header.stamp = stamp;
-    js.name = robot_.jointNames();
-    js.position.assign(q_.begin(), q_.end());
-    js.velocity.assign(q_.size(), 0.0);
-    js_.publish(js);
-    hexapod_description::FootContactArray fc;
-    fc.header.stamp = stamp;
-    fc.header.frame_id = "odom";
-    fc.tick = tick_;
+    hexapod_description::LowState low;
+    low.header.stamp = stamp;
+    low.header.frame_id = "odom";
+    low.tick = tick_;
+    low.joints.header.stamp = stamp;
+    low.joints.name = robot_.jointNames();
+    low.joints.position.assign(q_.begin(), q_.end());
+    low.joints.velocity.assign(q_.size(), 0.0);
     for (const auto& leg : robot_.legs) {
       hexapod_description::FootContact f;
       f.foot = leg.foot_link;
       f.in_contact = true;
       f.normal_force = 38.0;
       f.normal.z = 1.0;
-      fc.contacts.push_back(f);
+      low.contacts.push_back(f);
     }
-    fc_.publish(fc);
-    sensor_msgs::Imu imu;
-    imu.header.stamp = stamp;
-    imu.orientation.w = 1.0;
-    imu_.publish(imu);
+    low.imu.header.stamp = stamp;
+    low.imu.header.frame_id = "base_link";
+    low.imu.orientation.w = 1.0;
+    low_.publish(low);
     if (with_odom && tick_ % 5 == 0) {
       nav_msgs::Odometry o;
       o.header.stamp = stamp;
@@ -182,7 +174,7 @@ class FakeSim {
   }
   hexapod_description::RobotDescription robot_;
   std::vector<double> q_;
-  ros::Publisher clock_, js_, fc_, imu_, odom_, cmd_vel_;
+  ros::Publisher clock_, low_, odom_, cmd_vel_;
   ros::Subscriber cmd_sub_, gait_sub_, req_sub_;
   ros::Publisher plan_pub_;
   hexapod_planner::FootholdRequest req_;
@@ -259,8 +251,8 @@ TEST(ControlBadInput, PlansWithinTheDeadlineAreUsedLateOnesAreNot) {
   ros::WallDuration(0.1).sleep();
 }
 
-TEST(ControlBadInput, StoppedJointStatesGiveADampingCommand) {
-  ros::WallDuration(1.0).sleep();  // > joint_state_timeout (0.5 s wall) without /joint_states
+TEST(ControlBadInput, StoppedLowStateGivesADampingCommand) {
+  ros::WallDuration(1.0).sleep();  // > low_state_timeout (0.5 s wall) without /low_state
   EXPECT_EQ(sim->lastKpMax(), 0.0);
 }
 

@@ -1,17 +1,19 @@
 // hexapod_control_lockstep_probe: measures the real-time factor of the ROS lockstep loop (bullet_sim +
 // TripodControllerNodelet): after the stand-up it commands 0.2 m/s and times `~sim_seconds` of sim time
-// against the wall clock, prints `BENCH control.lockstep rtf=...` and shuts down (required node).
+// against the wall clock, prints `BENCH <~bench_name> rtf=...` and shuts down (required node).
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 
 #include <cstdio>
+#include <string>
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "lockstep_probe");
   ros::NodeHandle nh, pnh("~");
   const double settle = pnh.param("settle_seconds", 3.0), span = pnh.param("sim_seconds", 10.0);
   const double wall_limit = pnh.param("wall_limit", 120.0);
+  const std::string name = pnh.param<std::string>("bench_name", "control.lockstep");
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 1);
   double x0 = 0, x1 = 0;
   bool have_odom = false;
@@ -34,7 +36,7 @@ int main(int argc, char** argv) {
     ros::WallDuration(0.02).sleep();
   }
   const double sim = ros::Time::now().toSec() - s0, wall = (ros::WallTime::now() - w0).toSec();
-  std::printf("BENCH control.lockstep rtf=%.2f sim_s=%.1f wall_s=%.1f distance_m=%.2f\n", wall > 0 ? sim / wall : 0.0,
+  std::printf("BENCH %s rtf=%.2f sim_s=%.1f wall_s=%.1f distance_m=%.2f\n", name.c_str(), wall > 0 ? sim / wall : 0.0,
               sim, wall, x1 - x0);
   std::fflush(stdout);
   spinner.stop();

@@ -27,11 +27,15 @@ command:                     # /joint_command messages beyond these are rejected
 mode:
   lockstep: false            # true: tick k+1 waits for the JointCommand with tick = k
   lockstep_timeout: 1.0      # [s] wall time, then the tick goes ahead holding the last command
-  real_time: true            # free-running: throttle to real time (false: as fast as possible)
+  real_time: true            # free-running: pace at real_time_factor x real time (false: as fast as possible);
+                             # lockstep: at most real_time_factor x real time
   real_time_factor: 1.0
-rates:                       # [Hz] in sim time; /clock, /joint_states and /foot_contacts every tick
+rates:                       # [Hz] in sim time; /low_state and /foot_contacts every tick
+  clock: 250.0               # /clock: nodes' ros::Time::now() lags the sensor stamps by < 4 ms; the
+                             # controller runs on the /low_state stamps. 1000 costs ~1/3 of the lockstep speed
+  joint_states: 200.0        # /joint_states (robot_state_publisher, rviz)
   odom: 200.0                # /ground_truth/odom and TF odom -> base_link
-  imu: 1000.0
+  imu: 1000.0                # /imu/data
   camera: 30.0
 imu:
   gyro_noise: 0.0            # [rad/s] standard deviation

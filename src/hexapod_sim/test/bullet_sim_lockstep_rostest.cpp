@@ -2,13 +2,14 @@
 // answering the last tick, waits while none arrives, and falls back to holding after the timeout.
 #include "stance_ik.h"
 
-#include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
+#include <hexapod_description/LowState.h>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -18,7 +19,7 @@ namespace {
 hexapod_description::RobotDescription desc;
 std::mutex mu;
 std::condition_variable cv;
-std::deque<uint64_t> ticks;  // /foot_contacts ticks in arrival order
+std::deque<uint64_t> ticks;  // /low_state ticks in arrival order
 double last_clock = -1;
 
 /// Waits for the next tick message; returns false on timeout.
@@ -62,8 +63,12 @@ TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
   EXPECT_EQ(k, first + n);
   ros::WallDuration(0.05).sleep();  // /clock travels on its own connection
   {
+    // /clock is tick * dt, published on every clock_every-th tick (rates/clock)
+    double clock_rate = 0;
+    ASSERT_TRUE(ros::NodeHandle("/bullet_sim").getParam("rates/clock", clock_rate));
+    const uint64_t every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1000.0 / clock_rate)));
     std::lock_guard<std::mutex> l(mu);
-    EXPECT_NEAR(last_clock, 1e-3 * k, 1e-9);  // /clock is tick * dt
+    EXPECT_NEAR(last_clock, 1e-3 * static_cast<double>(k / every * every), 1e-9);
   }
   RecordProperty("round_trips_per_s", static_cast<int>(n / wall));
   // without an answer the simulator waits ...
@@ -87,6 +92,34 @@ TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
   EXPECT_EQ(next, k + 1);
 }
 
+// Run by bullet_sim_lockstep_capped.test (mode/real_time true, real_time_factor 2): answered as fast as this
+// test can, the lockstep loop still runs at no more than 2x real time, and not much less.
+TEST(BulletSimLockstepCapped, RunsAtMostRealTimeFactor) {
+  ros::NodeHandle nh;
+  double factor = 0;
+  ASSERT_TRUE(ros::NodeHandle("/bullet_sim").getParam("mode/real_time_factor", factor));
+  ros::Publisher pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10, false);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
+  ASSERT_GT(pub.getNumSubscribers(), 0u);
+  auto cmd = hexapod_sim_test::standingCommand(desc);
+  uint64_t k = 0;
+  ASSERT_TRUE(nextTick(&k, 10.0));
+  while (pending() > 0) ASSERT_TRUE(nextTick(&k, 1.0));
+  const uint64_t first = k;
+  const ros::WallTime t0 = ros::WallTime::now();
+  const int n = 3000;  // 3 s of sim time
+  for (int i = 0; i < n; ++i) {
+    cmd.tick = k;
+    pub.publish(cmd);
+    ASSERT_TRUE(nextTick(&k, 1.0));
+  }
+  const double rtf = 1e-3 * static_cast<double>(k - first) / (ros::WallTime::now() - t0).toSec();
+  RecordProperty("rtf", std::to_string(rtf));
+  EXPECT_LE(rtf, factor * 1.03);
+  EXPECT_GE(rtf, factor * 0.7);  // the uncapped loop over TCP runs at 4-6x here
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "bullet_sim_lockstep_rostest");
@@ -96,9 +129,9 @@ int main(int argc, char** argv) {
   pnh.getParam("robot_yaml", yaml);
   desc = hexapod_description::loadRobotDescription(urdf, yaml);
   const auto hints = ros::TransportHints().tcpNoDelay();
-  ros::Subscriber s1 = nh.subscribe<hexapod_description::FootContactArray>(
-      "/foot_contacts", 1000,
-      [](const hexapod_description::FootContactArray::ConstPtr& m) {
+  ros::Subscriber s1 = nh.subscribe<hexapod_description::LowState>(
+      "/low_state", 1000,
+      [](const hexapod_description::LowState::ConstPtr& m) {
         {
           std::lock_guard<std::mutex> l(mu);
           ticks.push_back(m->tick);

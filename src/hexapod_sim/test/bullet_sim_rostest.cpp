@@ -4,6 +4,7 @@
 
 #include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
+#include <hexapod_description/LowState.h>
 #include <hexapod_sim/LoadTerrain.h>
 #include <hexapod_sim/ResetRobot.h>
 
@@ -34,6 +35,7 @@ struct Recorder {
   std::atomic<uint64_t> rejected{0};
   std::atomic<int> markers{0};
   std::atomic<int> last_cloud_points{0};
+  std::atomic<int> malformed_low_states{0};
   void add(const std::string& topic, const ros::Time& t) {
     std::lock_guard<std::mutex> l(mu);
     stamps[topic].push_back(t.toSec());
@@ -63,12 +65,20 @@ TEST(BulletSim, PublishesEveryTopicAtItsRate) {
   const double t0 = rec.clock + 0.2, t1 = t0 + 3.0;
   ASSERT_TRUE(waitClock(t1 + 0.3, 60.0));
   const double T = t1 - t0;
-  EXPECT_NEAR(rec.count("joint_states", t0, t1) / T, 1000.0, 20.0);
+  // the configured rates (config/sim.yaml); /low_state and /foot_contacts come every tick
+  ros::NodeHandle sim("/bullet_sim");
+  double clock_rate = 0, js_rate = 0, imu_rate = 0, odom_rate = 0, camera_rate = 0;
+  ASSERT_TRUE(sim.getParam("rates/clock", clock_rate) && sim.getParam("rates/joint_states", js_rate) &&
+              sim.getParam("rates/imu", imu_rate) && sim.getParam("rates/odom", odom_rate) &&
+              sim.getParam("rates/camera", camera_rate));
+  EXPECT_NEAR(rec.count("low_state", t0, t1) / T, 1000.0, 20.0);
+  EXPECT_EQ(rec.malformed_low_states.load(), 0);
   EXPECT_NEAR(rec.count("foot_contacts", t0, t1) / T, 1000.0, 20.0);
-  EXPECT_NEAR(rec.count("clock", t0, t1) / T, 1000.0, 30.0);
-  EXPECT_NEAR(rec.count("imu", t0, t1) / T, 1000.0, 20.0);
-  EXPECT_NEAR(rec.count("odom", t0, t1) / T, 200.0, 5.0);
-  EXPECT_NEAR(rec.count("cloud", t0, t1) / T, 30.0, 1.5);
+  EXPECT_NEAR(rec.count("joint_states", t0, t1) / T, js_rate, 0.02 * js_rate);
+  EXPECT_NEAR(rec.count("clock", t0, t1) / T, clock_rate, 0.03 * clock_rate);
+  EXPECT_NEAR(rec.count("imu", t0, t1) / T, imu_rate, 0.02 * imu_rate);
+  EXPECT_NEAR(rec.count("odom", t0, t1) / T, odom_rate, 0.025 * odom_rate);
+  EXPECT_NEAR(rec.count("cloud", t0, t1) / T, camera_rate, 0.05 * camera_rate);
   EXPECT_GT(rec.last_cloud_points.load(), 1000);
   EXPECT_GT(rec.markers.load(), 0);  // latched terrain markers
   tf2_ros::Buffer buffer;
@@ -176,6 +186,17 @@ int main(int argc, char** argv) {
   subs.push_back(nh.subscribe<rosgraph_msgs::Clock>("/clock", 5000, [](const rosgraph_msgs::Clock::ConstPtr& m) {
     rec.add("clock", m->clock);
     rec.clock = m->clock.toSec();
+  }, ros::VoidConstPtr(), hints));
+  subs.push_back(nh.subscribe<hexapod_description::LowState>("/low_state", 5000, [](const hexapod_description::LowState::ConstPtr& m) {
+    rec.add("low_state", m->header.stamp);
+    // one tick, whole: stamp = tick * dt, every joint, every foot, the IMU in base_link
+    const bool ok = std::abs(m->header.stamp.toSec() - 1e-3 * static_cast<double>(m->tick)) < 1e-9 &&
+                    static_cast<int>(m->joints.name.size()) == desc.numJoints() &&
+                    m->joints.position.size() == m->joints.name.size() &&
+                    m->joints.velocity.size() == m->joints.name.size() &&
+                    static_cast<int>(m->contacts.size()) == desc.numLegs() && m->imu.header.frame_id == "base_link" &&
+                    m->joints.header.stamp == m->header.stamp && m->imu.header.stamp == m->header.stamp;
+    if (!ok) ++rec.malformed_low_states;
   }, ros::VoidConstPtr(), hints));
   subs.push_back(nh.subscribe<sensor_msgs::JointState>("/joint_states", 5000, [](const sensor_msgs::JointState::ConstPtr& m) {
     rec.add("joint_states", m->header.stamp);

@@ -1,10 +1,16 @@
 <launch>
   <!-- The full stack on the simulator: bullet_sim, robot_state_publisher, the controller, and (unless
-       blind) perception + the foothold planner, all nodelets in one manager. -->
+       blind) perception + the foothold planner, all nodelets in one manager (the simulator's /low_state,
+       /joint_command and depth cloud pass between them as pointers). -->
   <arg name="terrain" default="$(find hexapod_sim)/config/terrains/strips.yaml"/>  <!-- a terrain file -->
   <arg name="blind" default="false"/>          <!-- true: planner off, the controller walks on Eq. 3 footholds -->
   <arg name="perception" default="$(eval not arg('blind'))"/>
   <arg name="lockstep" default="true"/>
+  <!-- lockstep: at most this many times real time (0: as fast as the controller answers). Perception and the
+       planner run asynchronously, on wall time; at 1x they see the camera rate and latencies of the robot.
+       Faster, their answers come later in sim time (plans up to 90 ms into a 300 ms swing uncapped) and the
+       optimised walk slips more (docs/experiment.md). Blind, nothing is asynchronous: no cap. -->
+  <arg name="max_real_time_factor" default="$(eval 1.0 if arg('perception') else 0.0)"/>
   <arg name="rviz" default="false"/>
   <arg name="camera" default="true"/>
   <arg name="manager" default="stack_manager"/>
@@ -15,15 +21,18 @@
   <include file="$(find hexapod_sim)/launch/sim.launch">
     <arg name="terrain_file" value="$(arg terrain)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
-    <!-- lockstep runs as fast as the controller answers; free-running is throttled to real time -->
-    <arg name="real_time" value="$(eval not arg('lockstep'))"/>
+    <!-- lockstep runs as fast as the controller answers (up to max_real_time_factor); free-running is
+         throttled to real time -->
+    <arg name="real_time" value="$(eval not arg('lockstep') or float(arg('max_real_time_factor')) > 0)"/>
+    <arg name="real_time_factor" value="$(eval float(arg('max_real_time_factor')) if arg('lockstep') and float(arg('max_real_time_factor')) > 0 else 1.0)"/>
     <arg name="camera" value="$(arg camera)"/>
+    <arg name="manager" value="$(arg manager)"/>
   </include>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <param name="publish_frequency" value="50"/>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true">
     <param name="num_worker_threads" value="4"/>
   </node>
   <include file="$(find hexapod_control)/launch/control.launch">

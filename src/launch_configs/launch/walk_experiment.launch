@@ -6,6 +6,7 @@
   <arg name="perception" default="$(eval not arg('blind'))"/>
   <arg name="rviz" default="false"/>
   <arg name="lockstep" default="true"/>
+  <arg name="max_real_time_factor" default="$(eval 1.0 if arg('perception') else 0.0)"/>
   <arg name="output" default="$(env PWD)/walk_experiment.json"/>
   <arg name="label" default=""/>
   <arg name="speed" default="0.15"/>
@@ -18,6 +19,7 @@
     <arg name="perception" value="$(arg perception)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="max_real_time_factor" value="$(arg max_real_time_factor)"/>
   </include>
   <node pkg="launch_configs" type="walk_experiment" name="walk_experiment" required="true" output="screen">
     <param name="terrain" value="$(arg terrain)"/>

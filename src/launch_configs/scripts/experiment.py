@@ -93,6 +93,8 @@ def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
     launch_args = [f"terrain:={terrain}", f"output:={result}", f"label:={label}", f"speed:={args.speed}",
                    f"distance:={args.distance}", f"timeout:={args.sim_timeout}"]
     launch_args += [f"{k}:={v}" for k, v in MODES[mode].items()]
+    if args.max_rtf is not None:
+        launch_args.append(f"max_real_time_factor:={args.max_rtf}")
     if snapshots:
         xvfb = Xvfb()
         env.update(DISPLAY=f":{xvfb.display}", LIBGL_ALWAYS_SOFTWARE="1")
@@ -208,6 +210,9 @@ def main():
                    help="walking distance [m] (default 4.5: the whole strips course; 2.4 with --demo)")
     p.add_argument("--sim-timeout", type=float, default=60.0, help="sim seconds allowed for the walk")
     p.add_argument("--wall-timeout", type=float, default=600.0)
+    p.add_argument("--max-rtf", type=float, default=None,
+                   help="cap on the lockstep real-time factor (default: stack.launch's, 1 with perception, "
+                        "none blind; 0: no cap)")
     p.add_argument("--demo", action="store_true", help="one optimised run with rviz snapshots, one blind run")
     args = p.parse_args()
     if args.distance is None:

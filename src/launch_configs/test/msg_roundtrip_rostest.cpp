@@ -6,6 +6,7 @@
 #include <hexapod_control/GaitState.h>
 #include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
+#include <hexapod_description/LowState.h>
 #include <hexapod_perception/ElevationMap.h>
 #include <hexapod_planner/FootholdPlan.h>
 #include <hexapod_planner/FootholdRequest.h>
@@ -78,6 +79,37 @@ TEST(MsgRoundTrip, FootContactArray) {
     m.contacts.push_back(c);
   }
   roundTrip(m, "rt/foot_contacts");
+}
+
+TEST(MsgRoundTrip, LowState) {
+  hexapod_description::LowState m;
+  m.header.stamp = ros::Time(3, 1000000);
+  m.header.frame_id = "odom";
+  m.tick = 3001;
+  m.joints.header.stamp = m.header.stamp;
+  for (int i = 0; i < 18; ++i) {
+    m.joints.name.push_back("joint" + std::to_string(i));
+    m.joints.position.push_back(0.05 * i);
+    m.joints.velocity.push_back(-0.1 * i);
+    m.joints.effort.push_back(2.0 * i);
+  }
+  m.imu.header.stamp = m.header.stamp;
+  m.imu.header.frame_id = "base_link";
+  m.imu.orientation.x = 0.1;
+  m.imu.orientation.w = std::sqrt(1 - 0.01);
+  m.imu.angular_velocity.z = 0.3;
+  m.imu.linear_acceleration.z = 9.81;
+  m.imu.orientation_covariance[0] = 1e-9;
+  for (int i = 0; i < 6; ++i) {
+    hexapod_description::FootContact c;
+    c.foot = "leg" + std::to_string(i);
+    c.in_contact = i % 3 != 0;
+    c.normal_force = 40.0 * i;
+    c.point = point(0.3 * i, 0.1, 0.0);
+    c.normal.z = 1.0;
+    m.contacts.push_back(c);
+  }
+  roundTrip(m, "rt/low_state");
 }
 
 TEST(MsgRoundTrip, ElevationMapKeepsNaN) {

@@ -1,17 +1,17 @@
 // hexapod_control/TripodControllerNodelet: the ROS face of hexapod_control::Controller.
 //
-// Lockstep with the simulator: a control tick runs when /joint_states and /foot_contacts (and /imu/data,
-// node/wait_for_imu) of the same stamp have arrived, plus /ground_truth/odom on the ticks it is published
-// (every node/odom_period_ticks). The answer is one /joint_command whose `tick` is /foot_contacts.tick
-// (sensor_msgs/JointState has no tick field; roscpp overwrites header.seq). Between odometry messages the
-// body position is extrapolated with the odometry's velocity; attitude and rate come from the IMU.
+// Lockstep with the simulator: a control tick runs when /low_state (joints, IMU and foot contacts of one tick
+// in one message) has arrived, plus /ground_truth/odom of the same stamp on the ticks it is published (every
+// node/odom_period_ticks). The answer is one /joint_command whose `tick` is /low_state.tick. Between odometry
+// messages the body position is extrapolated with the odometry's velocity; attitude and rate come from the IMU.
 #include "hexapod_control/controller.h"
 #include "hexapod_control/ros/params.h"
 
 #include <hexapod_control/GaitState.h>
-#include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
+#include <hexapod_description/LowState.h>
 #include <hexapod_description/robot_description.h>
+#include <hexapod_description/ros/geometry_conversions.h>
 #include <hexapod_perception/ElevationMap.h>
 #include <hexapod_planner/FootholdPlan.h>
 #include <hexapod_planner/FootholdRequest.h>
@@ -20,41 +20,31 @@
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
 #include <ros/package.h>
 #include <ros/ros.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/JointState.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
 #include <memory>
+#include <atomic>
 #include <mutex>
+#include <thread>
 #include <unordered_map>
 
 namespace hexapod_control {
 
-namespace {
-Eigen::Vector3d toEigen(const geometry_msgs::Vector3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
-Eigen::Vector3d toEigen(const geometry_msgs::Point& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
-Eigen::Quaterniond toEigen(const geometry_msgs::Quaternion& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
-geometry_msgs::Point toPoint(const Eigen::Vector3d& p) {
-  geometry_msgs::Point m;
-  m.x = p.x();
-  m.y = p.y();
-  m.z = p.z();
-  return m;
-}
-geometry_msgs::Vector3 toVector(const Eigen::Vector3d& p) {
-  geometry_msgs::Vector3 m;
-  m.x = p.x();
-  m.y = p.y();
-  m.z = p.z();
-  return m;
-}
-}  // namespace
+using hexapod_description::ros_conversions::toEigen;
+using hexapod_description::ros_conversions::toPoint;
+using hexapod_description::ros_conversions::toVector3;
 
 class TripodControllerNodelet : public nodelet::Nodelet {
  public:
+  ~TripodControllerNodelet() override {
+    stop_ = true;
+    if (tick_thread_.joinable()) tick_thread_.join();
+  }
+
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
@@ -82,10 +72,15 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     request_pub_ = nh.advertise<hexapod_planner::FootholdRequest>("/foothold_request", 10);
     marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
     const auto hints = ros::TransportHints().tcpNoDelay();
-    js_sub_ = nh.subscribe("/joint_states", 10, &TripodControllerNodelet::onJointState, this, hints);
-    fc_sub_ = nh.subscribe("/foot_contacts", 10, &TripodControllerNodelet::onContacts, this, hints);
-    imu_sub_ = nh.subscribe("/imu/data", 10, &TripodControllerNodelet::onImu, this, hints);
-    odom_sub_ = nh.subscribe("/ground_truth/odom", 10, &TripodControllerNodelet::onOdom, this, hints);
+    // The tick's inputs go to a queue of their own, served by a thread of their own: a message wakes that
+    // thread directly instead of passing through the nodelet manager's dispatcher and worker pool.
+    ros::NodeHandle tick_nh(nh);
+    tick_nh.setCallbackQueue(&tick_queue_);
+    low_state_sub_ = tick_nh.subscribe("/low_state", 10, &TripodControllerNodelet::onLowState, this, hints);
+    odom_sub_ = tick_nh.subscribe("/ground_truth/odom", 10, &TripodControllerNodelet::onOdom, this, hints);
+    tick_thread_ = std::thread([this] {
+      while (!stop_ && ros::ok()) tick_queue_.callAvailable(ros::WallDuration(0.05));
+    });
     cmd_vel_sub_ = nh.subscribe("/cmd_vel", 10, &TripodControllerNodelet::onCmdVel, this);
     plan_sub_ = nh.subscribe("/foothold_plan", 10, &TripodControllerNodelet::onPlan, this);
     if (params_.use_elevation_map)
@@ -98,26 +93,16 @@ class TripodControllerNodelet : public nodelet::Nodelet {
 
  private:
   // ---- inputs --------------------------------------------------------------------------------------
-  void onJointState(const sensor_msgs::JointState::ConstPtr& m) {
+  void onLowState(const hexapod_description::LowState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (index_.empty()) {
       index_.assign(joint_names_.size(), -1);
       for (size_t k = 0; k < joint_names_.size(); ++k)
-        for (size_t j = 0; j < m->name.size(); ++j)
-          if (m->name[j] == joint_names_[k]) index_[k] = static_cast<int>(j);
+        for (size_t j = 0; j < m->joints.name.size(); ++j)
+          if (m->joints.name[j] == joint_names_[k]) index_[k] = static_cast<int>(j);
     }
-    js_ = m;
-    last_js_wall_ = ros::WallTime::now();
-    tryTick();
-  }
-  void onContacts(const hexapod_description::FootContactArray::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    fc_ = m;
-    tryTick();
-  }
-  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    imu_ = m;
+    low_ = m;
+    last_low_wall_ = ros::WallTime::now();
     tryTick();
   }
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
@@ -182,18 +167,17 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   }
 
   // ---- the lockstep tick ---------------------------------------------------------------------------
-  /// Runs the tick of the newest joint state once everything of that stamp is in. A missing IMU or odometry
-  /// message must not stall the lockstep: after node/sync_wait (wall) the tick runs without it, and the stale
-  /// check decides (damping stance when the estimate is too old).
+  /// Runs the tick of the newest /low_state once the odometry of its stamp is in (on odometry ticks). A missing
+  /// odometry message must not stall the lockstep: after node/sync_wait (wall) the tick runs without it, and the
+  /// stale check decides (damping stance when the estimate is too old).
   void tryTick(bool force = false) {
-    if (!js_ || !fc_) return;
-    const ros::Time stamp = js_->header.stamp;
-    if (fc_->header.stamp != stamp || (have_tick_ && fc_->tick <= last_tick_)) return;
-    const uint64_t tick = fc_->tick;
-    bool missing = params_.wait_for_imu && (!imu_ || imu_->header.stamp != stamp);
-    if (params_.odom_period_ticks > 0 && tick % static_cast<uint64_t>(params_.odom_period_ticks) == 0 &&
-        (!odom_ || odom_->header.stamp != stamp))
-      missing = true;
+    if (!low_) return;
+    const ros::Time stamp = low_->header.stamp;
+    const uint64_t tick = low_->tick;
+    if (have_tick_ && tick <= last_tick_) return;
+    const bool missing = params_.odom_period_ticks > 0 &&
+                         tick % static_cast<uint64_t>(params_.odom_period_ticks) == 0 &&
+                         (!odom_ || odom_->header.stamp != stamp);
     if (missing && !force) {
       if (!pending_) {
         pending_ = true;
@@ -210,20 +194,21 @@ class TripodControllerNodelet : public nodelet::Nodelet {
 
   void runTick(const ros::Time& stamp, uint64_t tick) {
     const int nj = static_cast<int>(joint_names_.size());
+    const sensor_msgs::JointState& js = low_->joints;
     RobotState s;
     s.q.setZero(nj);
     s.qd.setZero(nj);
     for (int k = 0; k < nj; ++k) {
       const int j = index_[k];
-      if (j < 0 || j >= static_cast<int>(js_->position.size())) {
-        NODELET_ERROR_THROTTLE(2.0, "TripodControllerNodelet: /joint_states lacks %s", joint_names_[k].c_str());
+      if (j < 0 || j >= static_cast<int>(js.position.size())) {
+        NODELET_ERROR_THROTTLE(2.0, "TripodControllerNodelet: /low_state lacks joint %s", joint_names_[k].c_str());
         return;
       }
-      s.q[k] = js_->position[j];
-      s.qd[k] = j < static_cast<int>(js_->velocity.size()) ? js_->velocity[j] : 0.0;
+      s.q[k] = js.position[j];
+      s.qd[k] = j < static_cast<int>(js.velocity.size()) ? js.velocity[j] : 0.0;
     }
     s.contacts.resize(robot_.numLegs());
-    for (const auto& c : fc_->contacts) {
+    for (const auto& c : low_->contacts) {
       const auto it = foot_index_.find(c.foot);
       if (it == foot_index_.end()) continue;
       auto& d = s.contacts[it->second];
@@ -233,9 +218,10 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       d.normal = toEigen(c.normal);
       d.slip_speed = c.slip_speed;
     }
-    bool stale = !odom_ || now_ - odom_->header.stamp.toSec() > params_.stale_timeout;
-    if (!params_.wait_for_imu) stale = stale || !imu_ || now_ - imu_->header.stamp.toSec() > params_.stale_timeout;
-    hexapod_description::JointCommand cmd;
+    const bool stale = !odom_ || now_ - odom_->header.stamp.toSec() > params_.stale_timeout;
+    // Published as a shared pointer: a simulator in this nodelet manager takes it without copy or serialisation.
+    const auto cmd_ptr = boost::make_shared<hexapod_description::JointCommand>();
+    hexapod_description::JointCommand& cmd = *cmd_ptr;
     cmd.header.stamp = stamp;
     cmd.tick = tick;
     cmd.name = joint_names_;
@@ -247,13 +233,13 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       cmd.effort.assign(nj, 0.0);
       cmd.kp.assign(nj, j.stand_up_kp);
       cmd.kd.assign(nj, j.stand_up_kd);
-      cmd_pub_.publish(cmd);
+      cmd_pub_.publish(cmd_ptr);
       return;
     }
     if (stale && initialised_)
-      NODELET_ERROR_THROTTLE(1.0, "TripodControllerNodelet: odometry/IMU older than %.3f s (sim time): damping stance",
+      NODELET_ERROR_THROTTLE(1.0, "TripodControllerNodelet: odometry older than %.3f s (sim time): damping stance",
                              params_.stale_timeout);
-    controller_->setDamping(stale || js_stale_);
+    controller_->setDamping(stale || low_stale_);
     if (odom_) {
       const Eigen::Quaterniond q_odom = toEigen(odom_->pose.pose.orientation).normalized();
       const Eigen::Vector3d v_world = q_odom * toEigen(odom_->twist.twist.linear);
@@ -262,10 +248,10 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       s.orientation = q_odom;
       s.angular_velocity = q_odom * toEigen(odom_->twist.twist.angular);
     }
-    if (imu_ && now_ - imu_->header.stamp.toSec() <= params_.stale_timeout) {
-      s.orientation = toEigen(imu_->orientation).normalized();
-      s.angular_velocity = s.orientation * toEigen(imu_->angular_velocity);
-    }
+    // the IMU of this very tick: attitude and body rate (base_link) rotated into the world
+    const sensor_msgs::Imu& imu = low_->imu;
+    s.orientation = toEigen(imu.orientation).normalized();
+    s.angular_velocity = s.orientation * toEigen(imu.angular_velocity);
     initialised_ = true;
     const JointCommandData out = controller_->update(s, cmd_, now_);
     cmd.position.assign(out.position.data(), out.position.data() + nj);
@@ -273,7 +259,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     cmd.effort.assign(out.effort.data(), out.effort.data() + nj);
     cmd.kp.assign(out.kp.data(), out.kp.data() + nj);
     cmd.kd.assign(out.kd.data(), out.kd.data() + nj);
-    cmd_pub_.publish(cmd);
+    cmd_pub_.publish(cmd_ptr);
     if (params_.gait_state_rate > 0 && now_ + 1e-9 >= next_gait_state_) {
       next_gait_state_ = now_ + 1.0 / params_.gait_state_rate;
       publishGaitState(stamp);
@@ -286,35 +272,37 @@ class TripodControllerNodelet : public nodelet::Nodelet {
 
   void onWatchdog(const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!js_) return;
+    if (!low_) return;
     if (pending_ && (ros::WallTime::now() - pending_since_).toSec() > params_.sync_wait) {
       ++forced_ticks_;
-      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: IMU/odometry of tick %lu missing after %.3f s: running it "
-                            "without (%lu so far)", static_cast<unsigned long>(fc_ ? fc_->tick : 0), params_.sync_wait,
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: odometry of tick %lu missing after %.3f s: running it "
+                            "without (%lu so far)", static_cast<unsigned long>(low_->tick), params_.sync_wait,
                             static_cast<unsigned long>(forced_ticks_));
       tryTick(true);
     }
-    const bool stale = (ros::WallTime::now() - last_js_wall_).toSec() > params_.joint_state_timeout;
-    if (stale && !js_stale_) {
-      NODELET_ERROR("TripodControllerNodelet: no /joint_states for %.2f s (wall): damping stance",
-                    params_.joint_state_timeout);
+    const bool stale = (ros::WallTime::now() - last_low_wall_).toSec() > params_.low_state_timeout;
+    if (stale && !low_stale_) {
+      NODELET_ERROR("TripodControllerNodelet: no /low_state for %.2f s (wall): damping stance",
+                    params_.low_state_timeout);
       // One damping command so an actuator that runs on keeps only damping.
       const int nj = static_cast<int>(joint_names_.size());
-      hexapod_description::JointCommand cmd;
-      cmd.header.stamp = js_->header.stamp;
+      const sensor_msgs::JointState& js = low_->joints;
+      const auto cmd_ptr = boost::make_shared<hexapod_description::JointCommand>();
+      hexapod_description::JointCommand& cmd = *cmd_ptr;
+      cmd.header.stamp = low_->header.stamp;
       cmd.tick = last_tick_;
       cmd.name = joint_names_;
       cmd.position.assign(nj, 0.0);
-      for (int k = 0; k < nj && index_[k] >= 0 && index_[k] < static_cast<int>(js_->position.size()); ++k)
-        cmd.position[k] = js_->position[index_[k]];
+      for (int k = 0; k < nj && index_[k] >= 0 && index_[k] < static_cast<int>(js.position.size()); ++k)
+        cmd.position[k] = js.position[index_[k]];
       cmd.velocity.assign(nj, 0.0);
       cmd.effort.assign(nj, 0.0);
       cmd.kp.assign(nj, 0.0);
       cmd.kd.assign(nj, params_.controller.joints.damping_kd);
-      cmd_pub_.publish(cmd);
+      cmd_pub_.publish(cmd_ptr);
     }
-    if (!stale && js_stale_) NODELET_WARN("TripodControllerNodelet: /joint_states back: standing up again");
-    js_stale_ = stale;
+    if (!stale && low_stale_) NODELET_WARN("TripodControllerNodelet: /low_state back: standing up again");
+    low_stale_ = stale;
   }
 
   // ---- outputs -------------------------------------------------------------------------------------
@@ -354,7 +342,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       }
       g.foot_position.push_back(toPoint(l.foot));
       g.foot_target.push_back(toPoint(l.target));
-      g.force.push_back(toVector(l.force));
+      g.force.push_back(toVector3(l.force));
     }
     g.swing_group = static_cast<uint8_t>(any_swing && group >= 0 ? group : int{hexapod_control::GaitState::SWING_NONE});
     g.phase = phase;
@@ -365,8 +353,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     g.body_target.orientation.x = q.x();
     g.body_target.orientation.y = q.y();
     g.body_target.orientation.z = q.z();
-    g.body_velocity_target.linear = toVector(b.velocity);
-    g.body_velocity_target.angular = toVector(b.angular_velocity);
+    g.body_velocity_target.linear = toVector3(b.velocity);
+    g.body_velocity_target.angular = toVector3(b.angular_velocity);
     g.qp_failures = controller_->qpFailures();
     g.planned_steps = controller_->plannedSteps();
     g.blind_steps = controller_->blindSteps();
@@ -446,6 +434,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   }
 
   std::mutex mutex_;
+  ros::CallbackQueue tick_queue_;
+  std::thread tick_thread_;
+  std::atomic<bool> stop_{false};
   hexapod_description::RobotDescription robot_;
   ros_layer::NodeParams params_;
   std::unique_ptr<Controller> controller_;
@@ -453,16 +444,14 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   std::vector<int> index_;
   std::unordered_map<std::string, int> foot_index_;
   ros::Publisher cmd_pub_, gait_pub_, request_pub_, marker_pub_;
-  ros::Subscriber js_sub_, fc_sub_, imu_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
+  ros::Subscriber low_state_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
   ros::WallTimer watchdog_;
-  sensor_msgs::JointState::ConstPtr js_;
-  hexapod_description::FootContactArray::ConstPtr fc_;
-  sensor_msgs::Imu::ConstPtr imu_;
+  hexapod_description::LowState::ConstPtr low_;
   nav_msgs::Odometry::ConstPtr odom_;
   hexapod_perception::ElevationMap::ConstPtr map_;
   VelocityCommand cmd_;
-  ros::WallTime last_js_wall_;
-  bool js_stale_ = false, have_tick_ = false, initialised_ = false, pending_ = false;
+  ros::WallTime last_low_wall_;
+  bool low_stale_ = false, have_tick_ = false, initialised_ = false, pending_ = false;
   ros::WallTime pending_since_;
   uint64_t forced_ticks_ = 0;
   uint64_t last_tick_ = 0;

@@ -21,8 +21,7 @@ struct NodeParams {
   std::string urdf_path, robot_yaml;
   Controller::Config controller;
   double stale_timeout = 0.1;
-  double joint_state_timeout = 0.5;
-  bool wait_for_imu = true;
+  double low_state_timeout = 0.5;
   int odom_period_ticks = 5;
   double sync_wait = 0.02;
   double plan_deadline = 0.15;
@@ -130,8 +129,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.fit_stance_plane_tilt = read(pnh, "controller/fit_stance_plane_tilt", c.fit_stance_plane_tilt);
   c.teleport_distance = num(pnh, "controller/teleport_distance", c.teleport_distance, 0.01, 100.0);
   p.stale_timeout = num(pnh, "node/stale_timeout", p.stale_timeout, 1e-3, 10.0);
-  p.joint_state_timeout = num(pnh, "node/joint_state_timeout", p.joint_state_timeout, 1e-3, 60.0);
-  p.wait_for_imu = read(pnh, "node/wait_for_imu", p.wait_for_imu);
+  p.low_state_timeout = num(pnh, "node/low_state_timeout", p.low_state_timeout, 1e-3, 60.0);
   p.odom_period_ticks = static_cast<int>(num(pnh, "node/odom_period_ticks", p.odom_period_ticks, 0, 1000));
   p.sync_wait = num(pnh, "node/sync_wait", p.sync_wait, 1e-3, 10.0);
   p.plan_deadline = num(pnh, "node/plan_deadline", p.plan_deadline, 0.0, 10.0);

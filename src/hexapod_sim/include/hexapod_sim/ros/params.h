@@ -28,8 +28,10 @@ struct NodeParams {
   double stance_depth = 0.23;   ///< [m]
   bool lockstep = false;
   double lockstep_timeout = 1.0;   ///< [s] wall time before a tick goes ahead holding the last command
-  bool real_time = true;           ///< free-running: throttle to real_time_factor x wall time
+  bool real_time = true;           ///< pace at (free-running) / cap at (lockstep) real_time_factor x wall time
   double real_time_factor = 1.0;
+  double clock_rate = 1000.0;      ///< [Hz] sim time, /clock (every tick at most)
+  double joint_states_rate = 1000.0;  ///< [Hz] sim time, /joint_states (/low_state carries every tick)
   double odom_rate = 200.0;        ///< [Hz] sim time, /ground_truth/odom and TF
   double imu_rate = 1000.0;        ///< [Hz]
   double camera_rate = 30.0;       ///< [Hz]
@@ -116,6 +118,8 @@ inline NodeParams load(const ros::NodeHandle& pnh) {
   p.real_time = get(pnh, "mode/real_time", true);
   p.real_time_factor = num(pnh, "mode/real_time_factor", 1.0, 0.01, 100.0);
 
+  p.clock_rate = num(pnh, "rates/clock", p.clock_rate, 1.0, 1.0 / s.dt);
+  p.joint_states_rate = num(pnh, "rates/joint_states", p.joint_states_rate, 1.0, 1.0 / s.dt);
   p.odom_rate = num(pnh, "rates/odom", p.odom_rate, 1.0, 1.0 / s.dt);
   p.imu_rate = num(pnh, "rates/imu", p.imu_rate, 1.0, 1.0 / s.dt);
   p.camera_rate = num(pnh, "rates/camera", p.camera_rate, 0.1, 200.0);
