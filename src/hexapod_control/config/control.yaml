@@ -59,7 +59,11 @@ controller:
   teleport_distance: 0.15   # [m] body jump in one tick (sim reset/load_terrain) -> restart with a stand-up
 node:
   stale_timeout: 0.1        # [s] sim time: IMU / odometry older than this -> damping stance
-  low_state_timeout: 0.5    # [s] wall time without /low_state while running -> damping command
+  input: low_state          # low_state: /low_state (joints, IMU, contacts of a tick in one message);
+                            # sensor_topics: /joint_states + /imu/data + /foot_contacts of one stamp, for a
+                            # driver that publishes the standard topics at the control rate (with bullet_sim:
+                            # set its rates/joint_states and rates/imu to 1000)
+  low_state_timeout: 0.5    # [s] wall time without a tick's state while running -> damping command
   odom_period_ticks: 5      # lockstep: /ground_truth/odom comes every N ticks (sim default 200 Hz) and those
                             # ticks wait for it; 0: never wait
   sync_wait: 0.02           # [s] wall: a tick whose odometry has not come by then runs without it

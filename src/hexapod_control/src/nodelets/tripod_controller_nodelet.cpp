@@ -4,10 +4,13 @@
 // in one message) has arrived, plus /ground_truth/odom of the same stamp on the ticks it is published (every
 // node/odom_period_ticks). The answer is one /joint_command whose `tick` is /low_state.tick. Between odometry
 // messages the body position is extrapolated with the odometry's velocity; attitude and rate come from the IMU.
+// With node/input = sensor_topics the tick's state is assembled from /joint_states, /imu/data and
+// /foot_contacts of one stamp instead (a driver that publishes only the standard topics).
 #include "hexapod_control/controller.h"
 #include "hexapod_control/ros/params.h"
 
 #include <hexapod_control/GaitState.h>
+#include <hexapod_description/FootContactArray.h>
 #include <hexapod_description/JointCommand.h>
 #include <hexapod_description/LowState.h>
 #include <hexapod_description/robot_description.h>
@@ -23,6 +26,8 @@
 #include <ros/callback_queue.h>
 #include <ros/package.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
@@ -76,7 +81,13 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     // thread directly instead of passing through the nodelet manager's dispatcher and worker pool.
     ros::NodeHandle tick_nh(nh);
     tick_nh.setCallbackQueue(&tick_queue_);
-    low_state_sub_ = tick_nh.subscribe("/low_state", 10, &TripodControllerNodelet::onLowState, this, hints);
+    if (params_.input == "low_state") {
+      low_state_sub_ = tick_nh.subscribe("/low_state", 10, &TripodControllerNodelet::onLowState, this, hints);
+    } else {
+      js_sub_ = tick_nh.subscribe("/joint_states", 10, &TripodControllerNodelet::onJointState, this, hints);
+      imu_sub_ = tick_nh.subscribe("/imu/data", 10, &TripodControllerNodelet::onImu, this, hints);
+      fc_sub_ = tick_nh.subscribe("/foot_contacts", 10, &TripodControllerNodelet::onContacts, this, hints);
+    }
     odom_sub_ = tick_nh.subscribe("/ground_truth/odom", 10, &TripodControllerNodelet::onOdom, this, hints);
     tick_thread_ = std::thread([this] {
       while (!stop_ && ros::ok()) tick_queue_.callAvailable(ros::WallDuration(0.05));
@@ -86,15 +97,47 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (params_.use_elevation_map)
       map_sub_ = nh.subscribe("/elevation_map", 1, &TripodControllerNodelet::onMap, this);
     watchdog_ = nh.createWallTimer(ros::WallDuration(0.005), &TripodControllerNodelet::onWatchdog, this);
-    NODELET_INFO("TripodControllerNodelet: %d legs, T_sw %.2f s, h_z %.2f m, CBC solver %s, plan deadline %.2f s",
-                 robot_.numLegs(), params_.controller.gait.swing_duration, params_.controller.swing.step_height,
-                 params_.controller.cbc.solver.c_str(), params_.plan_deadline);
+    NODELET_INFO("TripodControllerNodelet: %d legs, T_sw %.2f s, h_z %.2f m, CBC solver %s, plan deadline %.2f s, "
+                 "input %s", robot_.numLegs(), params_.controller.gait.swing_duration,
+                 params_.controller.swing.step_height, params_.controller.cbc.solver.c_str(), params_.plan_deadline,
+                 params_.input.c_str());
   }
 
  private:
   // ---- inputs --------------------------------------------------------------------------------------
   void onLowState(const hexapod_description::LowState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    takeLowState(m);
+  }
+  // node/input = sensor_topics: the three standard topics of one stamp make the tick's LowState.
+  void onJointState(const sensor_msgs::JointState::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    js_ = m;
+    assembleLowState();
+  }
+  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    imu_ = m;
+    assembleLowState();
+  }
+  void onContacts(const hexapod_description::FootContactArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fc_ = m;
+    assembleLowState();
+  }
+  void assembleLowState() {
+    if (!js_ || !imu_ || !fc_) return;
+    const ros::Time stamp = fc_->header.stamp;  // the tick counter comes with the contacts
+    if (js_->header.stamp != stamp || imu_->header.stamp != stamp || (low_ && low_->tick == fc_->tick)) return;
+    const auto low = boost::make_shared<hexapod_description::LowState>();
+    low->header = fc_->header;
+    low->tick = fc_->tick;
+    low->joints = *js_;
+    low->imu = *imu_;
+    low->contacts = fc_->contacts;
+    takeLowState(low);
+  }
+  void takeLowState(const hexapod_description::LowState::ConstPtr& m) {  // under mutex_
     if (index_.empty()) {
       index_.assign(joint_names_.size(), -1);
       for (size_t k = 0; k < joint_names_.size(); ++k)
@@ -444,9 +487,12 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   std::vector<int> index_;
   std::unordered_map<std::string, int> foot_index_;
   ros::Publisher cmd_pub_, gait_pub_, request_pub_, marker_pub_;
-  ros::Subscriber low_state_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
+  ros::Subscriber low_state_sub_, js_sub_, imu_sub_, fc_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
   ros::WallTimer watchdog_;
   hexapod_description::LowState::ConstPtr low_;
+  sensor_msgs::JointState::ConstPtr js_;  // node/input = sensor_topics
+  sensor_msgs::Imu::ConstPtr imu_;
+  hexapod_description::FootContactArray::ConstPtr fc_;
   nav_msgs::Odometry::ConstPtr odom_;
   hexapod_perception::ElevationMap::ConstPtr map_;
   VelocityCommand cmd_;

@@ -22,6 +22,9 @@ struct NodeParams {
   Controller::Config controller;
   double stale_timeout = 0.1;
   double low_state_timeout = 0.5;
+  /// "low_state": one hexapod_description/LowState per tick; "sensor_topics": /joint_states + /imu/data +
+  /// /foot_contacts of one stamp (a driver that publishes the standard topics at the control rate).
+  std::string input = "low_state";
   int odom_period_ticks = 5;
   double sync_wait = 0.02;
   double plan_deadline = 0.15;
@@ -130,6 +133,9 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.teleport_distance = num(pnh, "controller/teleport_distance", c.teleport_distance, 0.01, 100.0);
   p.stale_timeout = num(pnh, "node/stale_timeout", p.stale_timeout, 1e-3, 10.0);
   p.low_state_timeout = num(pnh, "node/low_state_timeout", p.low_state_timeout, 1e-3, 60.0);
+  p.input = read<std::string>(pnh, "node/input", p.input);
+  if (p.input != "low_state" && p.input != "sensor_topics")
+    detail::fail("node/input", p.input, "must be low_state or sensor_topics");
   p.odom_period_ticks = static_cast<int>(num(pnh, "node/odom_period_ticks", p.odom_period_ticks, 0, 1000));
   p.sync_wait = num(pnh, "node/sync_wait", p.sync_wait, 1e-3, 10.0);
   p.plan_deadline = num(pnh, "node/plan_deadline", p.plan_deadline, 0.0, 10.0);
