@@ -35,19 +35,29 @@ size_t pending() {
   return ticks.size();
 }
 
+/// Connects a /joint_command publisher to the simulator and returns the newest tick, after draining whatever
+/// the start-up timeouts produced (gtest: void, so failures come out through `ok`).
+void connectToSim(ros::Publisher* pub, uint64_t* newest, bool* ok) {
+  *ok = false;
+  ros::NodeHandle nh;
+  *pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10, false);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (pub->getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
+  ASSERT_GT(pub->getNumSubscribers(), 0u);
+  ASSERT_TRUE(nextTick(newest, 10.0));
+  while (pending() > 0) ASSERT_TRUE(nextTick(newest, 1.0));
+  *ok = true;
+}
+
 }  // namespace
 
 TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
-  ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10, false);
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
-  ASSERT_GT(pub.getNumSubscribers(), 0u);
-  auto cmd = hexapod_sim_test::standingCommand(desc);
+  ros::Publisher pub;
   uint64_t k = 0;
-  ASSERT_TRUE(nextTick(&k, 10.0));
-  // drain whatever the start-up timeouts produced, then answer the newest tick
-  while (pending() > 0) ASSERT_TRUE(nextTick(&k, 1.0));
+  bool ok = false;
+  connectToSim(&pub, &k, &ok);
+  ASSERT_TRUE(ok);
+  auto cmd = hexapod_sim_test::standingCommand(desc);
   const uint64_t first = k;
   const ros::WallTime t0 = ros::WallTime::now();
   const int n = 500;
@@ -95,17 +105,14 @@ TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
 // Run by bullet_sim_lockstep_capped.test (mode/real_time true, real_time_factor 2): answered as fast as this
 // test can, the lockstep loop still runs at no more than 2x real time, and not much less.
 TEST(BulletSimLockstepCapped, RunsAtMostRealTimeFactor) {
-  ros::NodeHandle nh;
   double factor = 0;
   ASSERT_TRUE(ros::NodeHandle("/bullet_sim").getParam("mode/real_time_factor", factor));
-  ros::Publisher pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10, false);
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
-  ASSERT_GT(pub.getNumSubscribers(), 0u);
-  auto cmd = hexapod_sim_test::standingCommand(desc);
+  ros::Publisher pub;
   uint64_t k = 0;
-  ASSERT_TRUE(nextTick(&k, 10.0));
-  while (pending() > 0) ASSERT_TRUE(nextTick(&k, 1.0));
+  bool ok = false;
+  connectToSim(&pub, &k, &ok);
+  ASSERT_TRUE(ok);
+  auto cmd = hexapod_sim_test::standingCommand(desc);
   const uint64_t first = k;
   const ros::WallTime t0 = ros::WallTime::now();
   const int n = 3000;  // 3 s of sim time
