@@ -129,8 +129,13 @@ def main():
            '  <material name="black"><color rgba="0.1 0.1 0.1 1"/></material>\n',
            '  <material name="blue"><color rgba="0.2 0.3 0.7 1"/></material>\n']
     g = f'<origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="{vec(bx, by, bz)}"/></geometry>'
-    out.append('  <link name="base_link">\n' + inertial(BODY_MASS, (0, 0, 0), box_inertia(BODY_MASS, bx, by, bz), 4)
+    # KDL (robot_state_publisher) cannot give the root link an inertia: base_link carries the body's geometry,
+    # the fixed child base_inertia its mass. Loader and simulator merge fixed children into the base body.
+    out.append('  <link name="base_link">\n'
                + f'    <visual>{g}<material name="blue"/></visual>\n    <collision>{g}</collision>\n  </link>\n')
+    out.append('  <link name="base_inertia">\n' + inertial(BODY_MASS, (0, 0, 0), box_inertia(BODY_MASS, bx, by, bz), 4)
+               + '  </link>\n')
+    out.append(joint("base_inertia_joint", "fixed", "base_link", "base_inertia", (0, 0, 0), (0, 0, 0)))
     for name, x, y, yaw in LEGS:
         out.append(leg(name, x, y, yaw))
     cx, cy, cz = CAMERA_SIZE

@@ -154,12 +154,36 @@ RobotDescription loadRobotDescriptionFromString(const std::string& urdf_xml, con
   model->getLinks(links);
   for (const auto& l : links)
     if (l->inertial) d.total_mass += l->inertial->mass;
-  auto base = model->getLink(d.base_link);
-  if (!base->inertial) fail(source_name, "base_link has no <inertial>");
-  d.base_mass = base->inertial->mass;
-  d.base_com = toIsometry(base->inertial->origin).translation();
-  d.base_inertia = toIsometry(base->inertial->origin).linear() * toInertia(*base->inertial) *
-                   toIsometry(base->inertial->origin).linear().transpose();
+  // The base body: base_link and every link fixed to it, directly or through other fixed joints (the body's
+  // inertia link, the camera; KDL forbids an inertia on the root link itself). Parallel-axis sum at the
+  // merged COM, in base_link axes -- the rigid body the simulator builds from the same links.
+  struct Part {
+    double mass;
+    Eigen::Vector3d com;
+    Eigen::Matrix3d inertia;  // at the part's COM, base_link axes
+  };
+  std::vector<Part> parts;
+  std::function<void(const urdf::LinkConstSharedPtr&, const Eigen::Isometry3d&)> collect =
+      [&](const urdf::LinkConstSharedPtr& l, const Eigen::Isometry3d& base_to_link) {
+        if (l->inertial) {
+          const Eigen::Isometry3d c = base_to_link * toIsometry(l->inertial->origin);
+          parts.push_back({l->inertial->mass, c.translation(), c.linear() * toInertia(*l->inertial) * c.linear().transpose()});
+        }
+        for (const auto& child : l->child_links)
+          if (child->parent_joint && child->parent_joint->type == urdf::Joint::FIXED)
+            collect(child, base_to_link * toIsometry(child->parent_joint->parent_to_joint_origin_transform));
+      };
+  collect(model->getLink(d.base_link), Eigen::Isometry3d::Identity());
+  for (const auto& p : parts) {
+    d.base_mass += p.mass;
+    d.base_com += p.mass * p.com;
+  }
+  if (!(d.base_mass > 0)) fail(source_name, "base_link and the links fixed to it have no mass");
+  d.base_com /= d.base_mass;
+  for (const auto& p : parts) {
+    const Eigen::Vector3d r = p.com - d.base_com;
+    d.base_inertia += p.inertia + p.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  }
   return d;
 }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -140,8 +141,9 @@ TEST(Urdf, InertiasArePhysical) {
   int with_inertia = 0;
   for (const auto& l : links) {
     if (!l->inertial) {
-      EXPECT_TRUE(l->name.find("_hip_frame") != std::string::npos || l->name == "camera_depth_optical_frame")
-          << l->name << " has no inertia but is not a pure frame";
+      EXPECT_TRUE(l->name.find("_hip_frame") != std::string::npos || l->name == "camera_depth_optical_frame" ||
+                  l->name == "base_link")
+          << l->name << " has no inertia but is not a pure frame (or the root)";
       continue;
     }
     ++with_inertia;
@@ -156,11 +158,40 @@ TEST(Urdf, InertiasArePhysical) {
     EXPECT_GE(ev(0) + ev(1), ev(2) * (1 - 1e-9)) << l->name;
     EXPECT_GE(ev(0) + ev(2), ev(1) * (1 - 1e-9)) << l->name;
     EXPECT_GE(ev(1) + ev(2), ev(0) * (1 - 1e-9)) << l->name;
-    EXPECT_TRUE(l->collision && l->collision->geometry) << l->name << " has no collision geometry";
+    if (l->name != "base_inertia") {  // the body's mass; its geometry is on base_link
+      EXPECT_TRUE(l->collision && l->collision->geometry) << l->name << " has no collision geometry";
+    }
   }
   EXPECT_EQ(with_inertia, 1 + 6 * 4 + 1);
   EXPECT_GE(d.total_mass, 15.0);
   EXPECT_LE(d.total_mass, 25.0);
+}
+
+// KDL (robot_state_publisher) ignores an inertia on the root link and warns: the body's mass sits on the fixed
+// child base_inertia, and the loader's base body merges every link fixed to base_link, as the simulator does.
+TEST(Urdf, RootHasNoInertiaAndTheBaseBodyMergesFixedLinks) {
+  RobotDescription d = loadRobotDescription(kUrdf, kYaml);
+  ASSERT_EQ(d.model->getRoot()->name, "base_link");
+  EXPECT_FALSE(d.model->getRoot()->inertial);
+  double legs = 0;
+  for (const auto& leg : d.legs) legs += leg.mass;
+  EXPECT_NEAR(d.base_mass, d.total_mass - legs, 1e-12);  // everything that is not a leg
+  // by hand from the two massive fixed links: the body (at base_link's origin) and the camera
+  const auto body = d.model->getLink("base_inertia"), cam = d.model->getLink("camera_link");
+  ASSERT_TRUE(body && body->inertial && cam && cam->inertial);
+  const auto& o = cam->parent_joint->parent_to_joint_origin_transform.position;
+  const double mb = body->inertial->mass, mc = cam->inertial->mass;
+  EXPECT_NEAR(d.base_mass, mb + mc, 1e-12);
+  const Eigen::Vector3d com = mc * Eigen::Vector3d(o.x, o.y, o.z) / (mb + mc);  // both link COMs at their origins
+  EXPECT_LT((d.base_com - com).norm(), 1e-12);
+  // parallel axis about the merged COM: the body's own moment plus m r^2 terms; the camera's own (rotated)
+  // moment is bounded by its largest principal value
+  const Eigen::Vector3d rb = -com, rc = Eigen::Vector3d(o.x, o.y, o.z) - com;
+  const double izz = body->inertial->izz + mb * rb.head<2>().squaredNorm() + mc * rc.head<2>().squaredNorm();
+  const double cam_max = std::max({cam->inertial->ixx, cam->inertial->iyy, cam->inertial->izz});
+  EXPECT_GE(d.base_inertia(2, 2), izz);
+  EXPECT_LE(d.base_inertia(2, 2), izz + cam_max + 1e-12);
+  EXPECT_LT((d.base_inertia - d.base_inertia.transpose()).norm(), 1e-12);
 }
 
 TEST(Urdf, OverallSizeIsLittleStrongLike) {

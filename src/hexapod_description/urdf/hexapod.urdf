@@ -6,14 +6,21 @@
   <material name="black"><color rgba="0.1 0.1 0.1 1"/></material>
   <material name="blue"><color rgba="0.2 0.3 0.7 1"/></material>
   <link name="base_link">
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.5 0.24 0.1"/></geometry><material name="blue"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.5 0.24 0.1"/></geometry></collision>
+  </link>
+  <link name="base_inertia">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="16"/>
       <inertia ixx="0.0901333" ixy="0" ixz="0" iyy="0.346667" iyz="0" izz="0.410133"/>
     </inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.5 0.24 0.1"/></geometry><material name="blue"/></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.5 0.24 0.1"/></geometry></collision>
   </link>
+  <joint name="base_inertia_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="base_inertia"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
   <!-- leg rf -->
   <link name="rf_hip_frame"/>
   <joint name="rf_hip_frame_joint" type="fixed">

@@ -55,9 +55,9 @@ struct RobotDescription {
   std::vector<Leg> legs;                       ///< in leg-index order
   std::array<std::vector<int>, 2> tripod_groups;  ///< [0] = group A, [1] = group B
   double total_mass = 0.0;                     ///< [kg] all links with inertia
-  double base_mass = 0.0;                      ///< [kg] base_link (+ rigidly attached links)
-  Eigen::Matrix3d base_inertia = Eigen::Matrix3d::Zero();  ///< base_link inertia at its COM, in base_link axes
-  Eigen::Vector3d base_com = Eigen::Vector3d::Zero();      ///< base_link COM in base_link [m]
+  double base_mass = 0.0;                      ///< [kg] base_link + the links fixed to it (body inertia, camera)
+  Eigen::Matrix3d base_inertia = Eigen::Matrix3d::Zero();  ///< that rigid body's inertia at its COM, base_link axes
+  Eigen::Vector3d base_com = Eigen::Vector3d::Zero();      ///< that rigid body's COM in base_link [m]
   std::shared_ptr<const urdf::ModelInterface> model;       ///< the parsed URDF, for whoever needs more
 
   int numLegs() const { return static_cast<int>(legs.size()); }
