@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -191,10 +192,10 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
 
   SolverOutcome outcome;
   Eigen::VectorXd h = h_pre;
-  double j_sum = 0.0;
-  for (int i = 0; i < n; ++i) j_sum += costmap.evaluate(h_pre[2 * i], h_pre[2 * i + 1], nullptr, nullptr);
+  // At h_pre the quadratic term is zero, so f0 = alpha * sum_i J(h_pre,i).
+  const bool zero_cost = f0 <= 0.0;
   const bool stationary = grad.lpNorm<Eigen::Infinity>() <= config_.gradient_tolerance;
-  if (config_.solver != SolverType::kGrid && (j_sum <= 0.0 || (stationary && !seed_solver_))) {
+  if (config_.solver != SolverType::kGrid && (zero_cost || (stationary && !seed_solver_))) {
     // J >= 0 and the quadratic >= 0: with J(h_pre) = 0 the start is the global optimum. A stationary
     // start (h_pre is interior, so the projected gradient is the gradient) gives a local solver nothing.
     outcome = {FootholdStatus::kOk, "start already stationary", 0};
@@ -223,10 +224,11 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
           }
           double f_best = f_local;
           for (const Eigen::VectorXd& start : seeds_) {
+            const double f_start = problem.value(start);  // once per candidate: the checks below reuse it
             // A lattice point much worse than the best point so far is unlikely to sit in a better basin.
-            if (config_.seed_candidates > 1 && problem.value(start) > f_best + config_.seed_margin) continue;
+            if (config_.seed_candidates > 1 && f_start > f_best + config_.seed_margin) continue;
             // A candidate close to the local optimum and not better than it most likely lies in its basin.
-            if (config_.seed_candidates > 1 && problem.value(start) >= f_best &&
+            if (config_.seed_candidates > 1 && f_start >= f_best &&
                 (start - h_local).lpNorm<Eigen::Infinity>() < config_.seed_separation * seed_config.grid_step)
               continue;
             // max_time bounds the whole solve: each polish gets what is left.
@@ -242,11 +244,12 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
             const SolverOutcome second = solver_->solve(problem, polish_config, polished);
             outcome.iterations += second.iterations;
             const bool usable = second.status == FootholdStatus::kOk || second.status == FootholdStatus::kMaxIterations;
-            const Eigen::VectorXd& candidate = usable && problem.value(polished) < problem.value(start) ? polished : start;
-            const double f_candidate = problem.value(candidate);
+            const double f_polished = usable ? problem.value(polished) : std::numeric_limits<double>::infinity();
+            const bool take_polished = f_polished < f_start;
+            const double f_candidate = take_polished ? f_polished : f_start;
             if (f_candidate < f_best) {
               f_best = f_candidate;
-              h = candidate;
+              h = take_polished ? polished : start;
               if (usable) outcome.text = second.text;
               if (second.status == FootholdStatus::kMaxIterations) outcome.status = second.status;
             }
