@@ -84,9 +84,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (params_.input == "low_state") {
       low_state_sub_ = tick_nh.subscribe("/low_state", 10, &TripodControllerNodelet::onLowState, this, hints);
     } else {
-      js_sub_ = tick_nh.subscribe("/joint_states", 10, &TripodControllerNodelet::onJointState, this, hints);
-      imu_sub_ = tick_nh.subscribe("/imu/data", 10, &TripodControllerNodelet::onImu, this, hints);
-      fc_sub_ = tick_nh.subscribe("/foot_contacts", 10, &TripodControllerNodelet::onContacts, this, hints);
+      js_sub_ = subscribeSensor("/joint_states", js_, tick_nh, hints);
+      imu_sub_ = subscribeSensor("/imu/data", imu_, tick_nh, hints);
+      fc_sub_ = subscribeSensor("/foot_contacts", fc_, tick_nh, hints);
     }
     odom_sub_ = tick_nh.subscribe("/ground_truth/odom", 10, &TripodControllerNodelet::onOdom, this, hints);
     tick_thread_ = std::thread([this] {
@@ -110,20 +110,17 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     takeLowState(m);
   }
   // node/input = sensor_topics: the three standard topics of one stamp make the tick's LowState.
-  void onJointState(const sensor_msgs::JointState::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    js_ = m;
-    assembleLowState();
-  }
-  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    imu_ = m;
-    assembleLowState();
-  }
-  void onContacts(const hexapod_description::FootContactArray::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    fc_ = m;
-    assembleLowState();
+  template <typename M>
+  ros::Subscriber subscribeSensor(const std::string& topic, boost::shared_ptr<const M>& slot, ros::NodeHandle& nh,
+                                  const ros::TransportHints& hints) {
+    return nh.subscribe<M>(
+        topic, 10,
+        [this, &slot](const boost::shared_ptr<const M>& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          slot = m;
+          assembleLowState();
+        },
+        ros::VoidConstPtr(), hints);
   }
   void assembleLowState() {
     if (!js_ || !imu_ || !fc_) return;
