@@ -49,8 +49,7 @@ class CloudFusionNodelet : public nodelet::Nodelet {
       throw;
     }
     fusion_ = std::make_unique<CloudFusion>(params_.filter);
-    tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, true);
+    tf_buffer_ = ros_layer::acquireTfBuffer(nh);  // shared with the other perception nodelet of this process
     sub_.subscribe(nh, params_.cloud_topic, 5);
     sub_.registerCallback(&CloudFusionNodelet::onReceived, this);
     filter_ = std::make_unique<Filter>(sub_, *tf_buffer_, params_.map_frame,
@@ -253,8 +252,7 @@ class CloudFusionNodelet : public nodelet::Nodelet {
   std::shared_ptr<ros_layer::SharedMap> shared_;
   std::unique_ptr<CloudFusion> fusion_;
   Cloud cloud_;
-  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> sub_;
   std::unique_ptr<Filter> filter_;
   ros::Publisher update_pub_, diag_pub_;

@@ -57,8 +57,7 @@ class ElevationMapNodelet : public nodelet::Nodelet {
       NODELET_FATAL("elevation_map: invalid parameters: %s", e.what());
       throw;
     }
-    tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(10.0));
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, true);
+    tf_buffer_ = ros_layer::acquireTfBuffer(nh);  // shared with the other perception nodelet of this process
     map_pub_ = nh.advertise<hexapod_perception::ElevationMap>("/elevation_map", 5);
     points_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("points", 2);
     edges_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("edges", 2);
@@ -276,8 +275,7 @@ class ElevationMapNodelet : public nodelet::Nodelet {
 
   ros_layer::PerceptionParams params_;
   std::shared_ptr<ros_layer::SharedMap> shared_;
-  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   ros::Publisher map_pub_, points_pub_, edges_pub_, markers_pub_, diag_pub_;
   ros::ServiceServer clear_srv_;
   ros::Subscriber update_sub_;

@@ -19,6 +19,13 @@
 
 #include "hexapod_perception/terrain_map.h"
 
+namespace ros {
+class NodeHandle;
+}
+namespace tf2_ros {
+class Buffer;
+}
+
 namespace hexapod_perception {
 namespace ros_layer {
 
@@ -38,6 +45,10 @@ struct SharedMap {
 /// Returns the map registered under `name`, creating it with `config` if absent.
 /// Throws std::invalid_argument if it exists with a different resolution.
 std::shared_ptr<SharedMap> acquireSharedMap(const std::string& name, const TerrainMapConfig& config);
+
+/// One TF buffer (10 s) and listener (its own spin thread) for the nodelets of this process, so /tf is received
+/// and stored once, not once per nodelet. Created by the first caller with its node handle.
+std::shared_ptr<tf2_ros::Buffer> acquireTfBuffer(ros::NodeHandle& nh);
 
 }  // namespace ros_layer
 }  // namespace hexapod_perception
