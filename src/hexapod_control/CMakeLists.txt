@@ -8,22 +8,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_description
+find_package(catkin REQUIRED COMPONENTS hexapod_msgs hexapod_description std_msgs geometry_msgs
   roscpp roslib nodelet pluginlib sensor_msgs nav_msgs visualization_msgs)
-# Only the message headers of hexapod_planner / hexapod_perception are used (by the nodelet). Finding them as
-# catkin components would also import their libraries, which the controller does not link; look up the
-# generated headers instead (package.xml still orders the builds).
-# In a single catkin_make space the headers are generated at build time into the devel space instead.
-set(HEXAPOD_MSG_DEP_TARGETS "")
-foreach(pkg hexapod_planner hexapod_perception)
-  string(TOUPPER ${pkg} PKG)
-  if(TARGET ${pkg}_generate_messages_cpp)
-    set(${PKG}_MSG_INCLUDE_DIR ${CATKIN_DEVEL_PREFIX}/include)
-    list(APPEND HEXAPOD_MSG_DEP_TARGETS ${pkg}_generate_messages_cpp)
-  endif()
-endforeach()
-find_path(HEXAPOD_PLANNER_MSG_INCLUDE_DIR hexapod_planner/FootholdPlan.h)
-find_path(HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR hexapod_perception/ElevationMap.h)
 find_package(Eigen3 REQUIRED)
 # eiquadprog: PyPI C++ wheel (LGPL-3, linked dynamically) in build/third_party/cmeel.prefix, see
 # src/launch_configs/setup/pip-packages.txt; scripts/env.sh puts that prefix on CMAKE_PREFIX_PATH.
@@ -37,13 +23,10 @@ set(CMAKE_INSTALL_RPATH "${EIQUADPROG_LIBDIR}")
 set(CMAKE_BUILD_RPATH "${EIQUADPROG_LIBDIR}")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH TRUE)
 
-add_message_files(FILES GaitState.msg)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
-
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_description roscpp nodelet sensor_msgs nav_msgs
+  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs roscpp nodelet sensor_msgs nav_msgs
     visualization_msgs
   DEPENDS EIGEN3)
 
@@ -66,11 +49,9 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC ${hexapod_description_LIBRARIE
 
 # ---- ROS layer: the nodelet --------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelet src/nodelets/tripod_controller_nodelet.cpp)
-target_include_directories(${PROJECT_NAME}_nodelet BEFORE PRIVATE include ${catkin_INCLUDE_DIRS}
-  ${HEXAPOD_PLANNER_MSG_INCLUDE_DIR} ${HEXAPOD_PERCEPTION_MSG_INCLUDE_DIR})
+target_include_directories(${PROJECT_NAME}_nodelet BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS}
-  ${HEXAPOD_MSG_DEP_TARGETS})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -135,15 +116,14 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   find_package(rostest REQUIRED)
   add_rostest_gtest(${PROJECT_NAME}_bad_input_rostest test/control_bad_input.test test/control_bad_input_rostest.cpp)
-  target_include_directories(${PROJECT_NAME}_bad_input_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS}
-    ${HEXAPOD_PLANNER_MSG_INCLUDE_DIR})
+  target_include_directories(${PROJECT_NAME}_bad_input_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_bad_input_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest)
-  add_dependencies(${PROJECT_NAME}_bad_input_rostest ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(${PROJECT_NAME}_bad_input_rostest ${catkin_EXPORTED_TARGETS})
   if(HEXAPOD_HAVE_SIM)
     add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/control_sim.test test/control_sim_rostest.cpp)
     target_include_directories(${PROJECT_NAME}_sim_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS} ${HEXAPOD_SIM_INCLUDE_DIR})
     target_link_libraries(${PROJECT_NAME}_sim_rostest ${catkin_LIBRARIES} ${HEXAPOD_SIM_CORE_LIBRARY} gtest)
-    add_dependencies(${PROJECT_NAME}_sim_rostest ${PROJECT_NAME}_generate_messages_cpp)
+    add_dependencies(${PROJECT_NAME}_sim_rostest ${catkin_EXPORTED_TARGETS})
     add_rostest(test/control_sim_sensor_topics.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
     add_rostest_gtest(${PROJECT_NAME}_strips_rostest test/control_strips.test test/control_strips_rostest.cpp)
     target_include_directories(${PROJECT_NAME}_strips_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})

@@ -9,20 +9,17 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  message_generation std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
+  hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
   std_srvs roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
 find_package(Threads REQUIRED)
 
-add_message_files(FILES ElevationMap.msg)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
-
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs
+  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs
                  diagnostic_msgs std_srvs roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
   DEPENDS EIGEN3 OCTOMAP PCL)
 
@@ -45,7 +42,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/map_registry.cpp src/nodelets/cloud_fusion_nodelet.cpp src/nodelets/elevation_map_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -61,7 +58,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(${PROJECT_NAME}_faults_rostest test/perception_faults.test test/perception_faults_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_faults_rostest PRIVATE test ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-  add_dependencies(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(${PROJECT_NAME}_faults_rostest ${catkin_EXPORTED_TARGETS})
 
   # Simulator rostest: hexapod_sim (bullet_sim, loadTerrainFile/exportHeightGrid in hexapod_sim_core)
   # is a test dependency only; the perception libraries do not depend on the simulator.
@@ -69,7 +66,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/perception_sim.test test/perception_sim_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_sim_rostest PRIVATE ${hexapod_sim_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_sim_rostest ${hexapod_sim_LIBRARIES} ${catkin_LIBRARIES})
-  add_dependencies(${PROJECT_NAME}_sim_rostest ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(${PROJECT_NAME}_sim_rostest ${catkin_EXPORTED_TARGETS})
   add_rostest(test/perception_sim_noise.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
 endif()
 

@@ -7,9 +7,8 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <build_depend>message_generation</build_depend>
-  <build_export_depend>message_runtime</build_export_depend>
-  <exec_depend>message_runtime</exec_depend>
+  <depend>hexapod_msgs</depend>
+  <depend>hexapod_description</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -29,7 +28,6 @@
   <depend>libpcl-all-dev</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>hexapod_description</test_depend>
   <test_depend>hexapod_sim</test_depend>
   <test_depend>robot_state_publisher</test_depend>
 

@@ -8,20 +8,15 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-# hexapod_perception for its ElevationMap message (a catkin component, so that catkin_make, where the
-# header is generated in the same build, orders the targets through catkin_EXPORTED_TARGETS).
 find_package(catkin REQUIRED COMPONENTS
-  message_generation std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib hexapod_perception)
+  hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib)
 find_package(Eigen3 REQUIRED)
 find_package(NLopt REQUIRED)  # Debian libnlopt-cxx-dev: imported target NLopt::nlopt_cxx
-
-add_message_files(FILES FootholdRequest.msg FootholdPlan.msg)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib
+  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------- ROS-free core (Eigen + NLopt only)
@@ -44,7 +39,7 @@ endif()
 add_library(${PROJECT_NAME}_nodelet src/nodelets/foothold_planner_nodelet.cpp src/ros/conversions.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 # ---------------------------------------------------------------- benchmark
 add_executable(${PROJECT_NAME}_bench bench/planner_bench.cpp)
@@ -73,12 +68,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(${PROJECT_NAME}_conversions_test PRIVATE include ${catkin_INCLUDE_DIRS}
    )
   target_link_libraries(${PROJECT_NAME}_conversions_test ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(${PROJECT_NAME}_conversions_test ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  add_dependencies(${PROJECT_NAME}_conversions_test ${catkin_EXPORTED_TARGETS})
 
   add_rostest_gtest(${PROJECT_NAME}_nodelet_rostest test/planner_nodelet.test test/planner_nodelet_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_nodelet_rostest PRIVATE include ${catkin_INCLUDE_DIRS}
    )
   target_link_libraries(${PROJECT_NAME}_nodelet_rostest ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
     ${catkin_LIBRARIES} gtest)
-  add_dependencies(${PROJECT_NAME}_nodelet_rostest ${${PROJECT_NAME}_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelet)
+  add_dependencies(${PROJECT_NAME}_nodelet_rostest ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelet)
 endif()

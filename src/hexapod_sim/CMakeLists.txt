@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs hexapod_description
+find_package(catkin REQUIRED COMPONENTS hexapod_msgs std_msgs geometry_msgs hexapod_description
   roscpp nodelet pluginlib rosgraph_msgs sensor_msgs nav_msgs visualization_msgs tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
@@ -17,13 +17,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED bullet-float64)
 find_package(embree 3 REQUIRED)
 
-add_service_files(FILES ResetRobot.srv LoadTerrain.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
-
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs hexapod_description
+  CATKIN_DEPENDS hexapod_msgs std_msgs geometry_msgs hexapod_description
   DEPENDS EIGEN3 urdfdom YAML_CPP)
 
 # ROS-free core: URDF -> btMultiBody, actuators, terrain, contacts, IMU, depth camera.
@@ -39,7 +36,7 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC ${hexapod_description_LIBRARIE
 add_library(${PROJECT_NAME}_nodelet src/nodelets/bullet_sim_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 add_executable(bullet_sim src/node/bullet_sim_node.cpp)
 target_include_directories(bullet_sim PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(bullet_sim ${catkin_LIBRARIES})
@@ -66,9 +63,9 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   add_rostest_gtest(${PROJECT_NAME}_node_rostest test/bullet_sim.test test/bullet_sim_rostest.cpp)
   target_link_libraries(${PROJECT_NAME}_node_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(${PROJECT_NAME}_node_rostest ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelet)
+  add_dependencies(${PROJECT_NAME}_node_rostest ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelet)
   add_rostest_gtest(${PROJECT_NAME}_lockstep_rostest test/bullet_sim_lockstep.test test/bullet_sim_lockstep_rostest.cpp)
   target_link_libraries(${PROJECT_NAME}_lockstep_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(${PROJECT_NAME}_lockstep_rostest ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelet)
+  add_dependencies(${PROJECT_NAME}_lockstep_rostest ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelet)
   add_rostest(test/bullet_sim_lockstep_capped.test DEPENDENCIES ${PROJECT_NAME}_lockstep_rostest)
 endif()

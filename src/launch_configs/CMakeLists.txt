@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-set(STACK_PACKAGES roscpp std_msgs geometry_msgs hexapod_description hexapod_perception hexapod_planner
+set(STACK_PACKAGES roscpp std_msgs geometry_msgs hexapod_msgs hexapod_description hexapod_perception hexapod_planner
     hexapod_control hexapod_sim)
 find_package(catkin REQUIRED COMPONENTS ${STACK_PACKAGES})
 catkin_package(CATKIN_DEPENDS ${STACK_PACKAGES})
@@ -26,6 +26,10 @@ install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/snapshot.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  # Every #include of another package is declared in the including package's package.xml.
+  catkin_run_tests_target(check package_deps check-package_deps.xml
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_package_deps.py ${CMAKE_CURRENT_SOURCE_DIR}/..
+      --xunit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check-package_deps.xml)
   find_package(rostest REQUIRED)
   catkin_add_gtest(launch_configs_walk_metrics_test test/walk_metrics_test.cpp)
   target_link_libraries(launch_configs_walk_metrics_test ${catkin_LIBRARIES} gtest_main)

@@ -10,6 +10,8 @@
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>hexapod_msgs</depend>
   <depend>hexapod_description</depend>
   <depend>hexapod_perception</depend>
   <depend>hexapod_planner</depend>

@@ -1,12 +1,12 @@
 // rostest: bad inputs to TripodControllerNodelet, driven by a scripted lockstep "simulator" in this test.
 #include "hexapod_control/leg_kinematics.h"
 
-#include <hexapod_control/GaitState.h>
-#include <hexapod_description/JointCommand.h>
-#include <hexapod_description/LowState.h>
+#include <hexapod_msgs/GaitState.h>
+#include <hexapod_msgs/JointCommand.h>
+#include <hexapod_msgs/LowState.h>
 #include <hexapod_description/robot_description.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
@@ -34,16 +34,16 @@ class FakeSim {
       for (int j = 0; j < 3; ++j) q_[3 * i + j] = q[j];
     }
     clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    low_ = nh.advertise<hexapod_description::LowState>("/low_state", 10);
+    low_ = nh.advertise<hexapod_msgs::LowState>("/low_state", 10);
     odom_ = nh.advertise<nav_msgs::Odometry>("/ground_truth/odom", 10);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
     cmd_sub_ = nh.subscribe("/joint_command", 100, &FakeSim::onCommand, this);
     gait_sub_ = nh.subscribe("/gait_state", 100, &FakeSim::onGait, this);
     req_sub_ = nh.subscribe("/foothold_request", 10, &FakeSim::onRequest, this);
-    plan_pub_ = nh.advertise<hexapod_planner::FootholdPlan>("/foothold_plan", 10);
+    plan_pub_ = nh.advertise<hexapod_msgs::FootholdPlan>("/foothold_plan", 10);
   }
   /// Ticks until a request newer than `after_step` arrived (false after max_ticks).
-  bool tickUntilRequest(unsigned after_step, int max_ticks, hexapod_planner::FootholdRequest& out) {
+  bool tickUntilRequest(unsigned after_step, int max_ticks, hexapod_msgs::FootholdRequest& out) {
     for (int k = 0; k < max_ticks; ++k) {
       if (!tick(true)) return false;
       for (int w = 0; w < 20; ++w) {
@@ -59,8 +59,8 @@ class FakeSim {
     }
     return false;
   }
-  void sendPlan(const hexapod_planner::FootholdRequest& r, double dx) {
-    hexapod_planner::FootholdPlan p;
+  void sendPlan(const hexapod_msgs::FootholdRequest& r, double dx) {
+    hexapod_msgs::FootholdPlan p;
     p.header = r.header;
     p.step_id = r.step_id;
     p.swing_group = r.swing_group;
@@ -68,7 +68,7 @@ class FakeSim {
     p.preplanned = r.preplanned;
     p.footholds = r.preplanned;
     for (auto& f : p.footholds) f.x += dx;
-    p.status = hexapod_planner::FootholdPlan::STATUS_OK;
+    p.status = hexapod_msgs::FootholdPlan::STATUS_OK;
     plan_pub_.publish(p);
   }
   bool planConnected() const { return plan_pub_.getNumSubscribers() > 0 && req_sub_.getNumPublishers() > 0; }
@@ -91,7 +91,7 @@ class FakeSim {
     rosgraph_msgs::Clock c;
     c.clock = stamp;
     clock_.publish(c);
-    hexapod_description::LowState low;
+    hexapod_msgs::LowState low;
     low.header.stamp = stamp;
     low.header.frame_id = "odom";
     low.tick = tick_;
@@ -100,7 +100,7 @@ class FakeSim {
     low.joints.position.assign(q_.begin(), q_.end());
     low.joints.velocity.assign(q_.size(), 0.0);
     for (const auto& leg : robot_.legs) {
-      hexapod_description::FootContact f;
+      hexapod_msgs::FootContact f;
       f.foot = leg.foot_link;
       f.in_contact = true;
       f.normal_force = 38.0;
@@ -126,7 +126,7 @@ class FakeSim {
     ++tick_;
     return ok;
   }
-  hexapod_description::JointCommand last() {
+  hexapod_msgs::JointCommand last() {
     std::lock_guard<std::mutex> l(m_);
     return last_;
   }
@@ -152,7 +152,7 @@ class FakeSim {
   }
 
  private:
-  void onCommand(const hexapod_description::JointCommand::ConstPtr& c) {
+  void onCommand(const hexapod_msgs::JointCommand::ConstPtr& c) {
     {
       std::lock_guard<std::mutex> l(m_);
       last_ = *c;
@@ -161,13 +161,13 @@ class FakeSim {
     }
     cv_.notify_all();
   }
-  void onGait(const hexapod_control::GaitState::ConstPtr& g) {
+  void onGait(const hexapod_msgs::GaitState::ConstPtr& g) {
     std::lock_guard<std::mutex> l(m_);
     mode_ = g->mode;
     planned_ = g->planned_steps;
     blind_ = g->blind_steps;
   }
-  void onRequest(const hexapod_planner::FootholdRequest::ConstPtr& r) {
+  void onRequest(const hexapod_msgs::FootholdRequest::ConstPtr& r) {
     std::lock_guard<std::mutex> l(m_);
     req_ = *r;
     have_req_ = true;
@@ -177,12 +177,12 @@ class FakeSim {
   ros::Publisher clock_, low_, odom_, cmd_vel_;
   ros::Subscriber cmd_sub_, gait_sub_, req_sub_;
   ros::Publisher plan_pub_;
-  hexapod_planner::FootholdRequest req_;
+  hexapod_msgs::FootholdRequest req_;
   bool have_req_ = false;
   unsigned planned_ = 0, blind_ = 0;
   std::mutex m_;
   std::condition_variable cv_;
-  hexapod_description::JointCommand last_;
+  hexapod_msgs::JointCommand last_;
   bool have_ = false;
   uint8_t mode_ = 255;
   uint64_t tick_ = 0, count_ = 0;
@@ -228,7 +228,7 @@ TEST(ControlBadInput, PlansWithinTheDeadlineAreUsedLateOnesAreNot) {
   ASSERT_TRUE(sim->planConnected());
   sim->sendCmdVel(0.1);
   ros::WallDuration(0.2).sleep();
-  hexapod_planner::FootholdRequest r;
+  hexapod_msgs::FootholdRequest r;
   ASSERT_TRUE(sim->tickUntilRequest(0, 500, r));
   EXPECT_EQ(r.legs.size(), 3u);
   EXPECT_NEAR(r.deadline, 0.15, 1e-12);
@@ -237,7 +237,7 @@ TEST(ControlBadInput, PlansWithinTheDeadlineAreUsedLateOnesAreNot) {
   for (int k = 0; k < 30; ++k) ASSERT_TRUE(sim->tick(true));
   EXPECT_EQ(sim->plannedSteps(), 1u);
   // the next step: answer only after 0.2 s of sim time (> the 0.15 s deadline)
-  hexapod_planner::FootholdRequest r2;
+  hexapod_msgs::FootholdRequest r2;
   ASSERT_TRUE(sim->tickUntilRequest(r.step_id, 1000, r2));
   for (int k = 0; k < 200; ++k) ASSERT_TRUE(sim->tick(true));
   const unsigned blind_before = sim->blindSteps();

@@ -1,8 +1,8 @@
 // rostest: TripodControllerNodelet + bullet_sim in lockstep. Ground truth from /ground_truth/odom and
 // /foot_contacts (slips counted with hexapod_sim::WalkMetrics, the rules the experiment uses).
-#include <hexapod_control/GaitState.h>
-#include <hexapod_description/FootContactArray.h>
-#include <hexapod_description/JointCommand.h>
+#include <hexapod_msgs/GaitState.h>
+#include <hexapod_msgs/FootContactArray.h>
+#include <hexapod_msgs/JointCommand.h>
 #include <hexapod_sim/walk_metrics.h>
 
 #include <geometry_msgs/Twist.h>
@@ -43,7 +43,7 @@ struct Monitor {
       rp_max = std::max({rp_max, std::abs(std::atan2(r(2, 1), r(2, 2))), std::abs(std::asin(-r(2, 0)))});
     }
   }
-  void onContacts(const hexapod_description::FootContactArray::ConstPtr& c) {
+  void onContacts(const hexapod_msgs::FootContactArray::ConstPtr& c) {
     std::lock_guard<std::mutex> l(m);
     state_ticks.insert(c->tick);
     if (!have_odom) return;
@@ -60,11 +60,11 @@ struct Monitor {
                    Eigen::Vector3d(odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z),
                    Eigen::Quaterniond(q.w, q.x, q.y, q.z), recording);
   }
-  void onCommand(const hexapod_description::JointCommand::ConstPtr& c) {
+  void onCommand(const hexapod_msgs::JointCommand::ConstPtr& c) {
     std::lock_guard<std::mutex> l(m);
     answered_ticks.insert(c->tick);
   }
-  void onGait(const hexapod_control::GaitState::ConstPtr& g) {
+  void onGait(const hexapod_msgs::GaitState::ConstPtr& g) {
     std::lock_guard<std::mutex> l(m);
     mode = g->mode;
   }

@@ -1,5 +1,5 @@
 // rostest: blind strips crossing on three seeds through the ROS stack (bullet_sim lockstep + nodelet).
-#include <hexapod_sim/LoadTerrain.h>
+#include <hexapod_msgs/LoadTerrain.h>
 
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
@@ -40,7 +40,7 @@ bool waitSim(double t, double wall) {
 TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
   ros::NodeHandle nh;
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
-  ros::ServiceClient load = nh.serviceClient<hexapod_sim::LoadTerrain>("/bullet_sim/load_terrain");
+  ros::ServiceClient load = nh.serviceClient<hexapod_msgs::LoadTerrain>("/bullet_sim/load_terrain");
   ASSERT_TRUE(load.waitForExistence(ros::Duration(60.0)));
   std::ifstream in(ros::package::getPath("hexapod_sim") + "/config/terrains/strips.yaml");
   ASSERT_TRUE(in.good());
@@ -51,7 +51,7 @@ TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
     const std::string path = "/tmp/hexapod_control_strips_seed" + std::to_string(seed) + "_" +
                              std::to_string(getpid()) + ".yaml";
     std::ofstream(path) << std::regex_replace(ss.str(), std::regex("seed:\\s*[0-9]+"), "seed: " + std::to_string(seed));
-    hexapod_sim::LoadTerrain srv;
+    hexapod_msgs::LoadTerrain srv;
     srv.request.path = path;
     ASSERT_TRUE(load.call(srv)) << "seed " << seed;
     ASSERT_TRUE(srv.response.success) << srv.response.message;

@@ -3,7 +3,7 @@
   <arg name="rviz" default="true"/>
   <arg name="rviz_config" default="$(find hexapod_description)/rviz/display.rviz"/>
   <param name="robot_description" textfile="$(find hexapod_description)/urdf/hexapod.urdf"/>
-  <node pkg="hexapod_description" type="stance_joint_state_publisher.py" name="stance_joint_state_publisher">
+  <node pkg="hexapod_description" type="stance_joint_state_publisher" name="stance_joint_state_publisher">
     <param name="robot_yaml" value="$(find hexapod_description)/config/robot.yaml"/>
     <!-- rviz's fixed frame is odom: put the body at the nominal standing height above it -->
     <param name="odom_body_height" value="0.25"/>

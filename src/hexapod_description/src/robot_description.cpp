@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -185,6 +186,27 @@ RobotDescription loadRobotDescriptionFromString(const std::string& urdf_xml, con
     d.base_inertia += p.inertia + p.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
   return d;
+}
+
+Eigen::VectorXd stanceJointPositions(const RobotDescription& robot, double reach, double depth) {
+  Eigen::VectorXd q(robot.numJoints());
+  for (const auto& leg : robot.legs) {
+    const double l0 = leg.joints[1].origin.translation().x();  // hip yaw -> thigh pitch
+    const double l1 = leg.joints[2].origin.translation().x();  // thigh pitch -> shank pitch
+    const double l2 = leg.shank_to_foot.translation().x();     // shank pitch -> foot centre
+    const double s = -leg.joints[1].axis.y();                  // +1 when the pitch axis is -y (positive lifts)
+    const double a = reach - l0, b = -depth;
+    const double c2 = (a * a + b * b - l1 * l1 - l2 * l2) / (2 * l1 * l2);
+    if (!(std::abs(c2) <= 1.0))
+      throw DescriptionError("stance reach = " + std::to_string(reach) + " m, depth = " + std::to_string(depth) +
+                             " m is out of reach of leg " + leg.name);
+    const double t2 = -std::acos(c2);  // knee up
+    const double t1 = std::atan2(b, a) - std::atan2(l2 * std::sin(t2), l1 + l2 * std::cos(t2));
+    q[3 * leg.index] = 0.0;
+    q[3 * leg.index + 1] = s * t1;
+    q[3 * leg.index + 2] = s * t2;
+  }
+  return q;
 }
 
 }  // namespace hexapod_description

@@ -12,7 +12,7 @@
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
-#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_msgs/ElevationMap.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -58,7 +58,7 @@ class Harness {
 
   struct Snapshot {
     std::size_t maps = 0;
-    hexapod_perception::ElevationMapConstPtr last;
+    hexapod_msgs::ElevationMapConstPtr last;
     std::map<std::string, double> fusion, elevation;
     std::map<std::string, int> fusion_level_count;
     std::string fusion_message;
@@ -124,7 +124,7 @@ class Harness {
       rate.sleep();
     }
   }
-  void onMap(const hexapod_perception::ElevationMapConstPtr& m) {
+  void onMap(const hexapod_msgs::ElevationMapConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
     ++snap_.maps;
     snap_.last = m;
@@ -161,7 +161,7 @@ class Harness {
 const Eigen::Vector3d Harness::kBase(0.0, 0.0, 0.25);
 
 /// Box top and floor heights read back from a map message.
-void expectMapMatchesScene(const hexapod_perception::ElevationMap& m) {
+void expectMapMatchesScene(const hexapod_msgs::ElevationMap& m) {
   ASSERT_EQ(m.rows, 100u);
   ASSERT_EQ(m.cols, 50u);
   auto at = [&](double x, double y) {

@@ -36,7 +36,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_sim/terrain.h>
 #include <ros/ros.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -45,10 +45,10 @@
 namespace {
 
 std::mutex g_mutex;
-hexapod_perception::ElevationMapConstPtr g_map;  // first map stamped >= the target time
+hexapod_msgs::ElevationMapConstPtr g_map;  // first map stamped >= the target time
 double g_target_time = 1.0;
 
-void onMap(const hexapod_perception::ElevationMapConstPtr& msg) {
+void onMap(const hexapod_msgs::ElevationMapConstPtr& msg) {
   std::lock_guard<std::mutex> l(g_mutex);
   if (!g_map && msg->header.stamp.toSec() >= g_target_time) g_map = msg;
 }
@@ -110,7 +110,7 @@ TEST(PerceptionSim, StandingBeforeStripsMatchesTruth) {
   tf2_ros::TransformListener tf_listener(tf_buffer);
   ros::Subscriber sub = nh.subscribe("/elevation_map", 10, onMap);
 
-  hexapod_perception::ElevationMapConstPtr map;
+  hexapod_msgs::ElevationMapConstPtr map;
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(90.0);
   while (ros::ok() && ros::WallTime::now() < deadline) {
     {
@@ -137,16 +137,16 @@ TEST(PerceptionSim, StandingBeforeStripsMatchesTruth) {
   const double res = map->resolution;
   ASSERT_EQ(map->elevation.size(), static_cast<size_t>(rows * cols));
   ASSERT_EQ(map->edge.size(), static_cast<size_t>(rows * cols));
-  const hexapod_sim::HeightGrid truth = hexapod_sim::exportHeightGrid(
+  const hexapod_description::GridLayer truth = hexapod_sim::exportHeightGrid(
       terrain, res, map->origin.x, map->origin.x + rows * res, map->origin.y, map->origin.y + cols * res);
-  ASSERT_EQ(truth.rows, rows);
-  ASSERT_EQ(truth.cols, cols);
+  ASSERT_EQ(truth.rows(), rows);
+  ASSERT_EQ(truth.cols(), cols);
 
   auto idx = [cols](int i, int j) { return static_cast<size_t>(i) * cols + j; };
   std::vector<char> foot(rows * cols, 0);
   for (int i = 0; i < rows; ++i)
     for (int j = 0; j < cols; ++j) {
-      const Eigen::Vector2d c = truth.cellCenter(i, j);
+      const Eigen::Vector2d c = truth.geometry().cellCenter(i, j);
       const double h = truth.at(i, j);
       foot[idx(i, j)] = std::isfinite(h) && visible(terrain, odom_T_opt, cam, Eigen::Vector3d(c.x(), c.y(), h));
     }

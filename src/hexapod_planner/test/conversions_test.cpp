@@ -9,8 +9,8 @@
 namespace hexapod_planner {
 namespace {
 
-hexapod_perception::ElevationMap smallMap() {
-  hexapod_perception::ElevationMap m;
+hexapod_msgs::ElevationMap smallMap() {
+  hexapod_msgs::ElevationMap m;
   m.resolution = 0.05;
   m.rows = 3;
   m.cols = 2;
@@ -22,7 +22,7 @@ hexapod_perception::ElevationMap smallMap() {
 }
 
 TEST(Conversions, LayerFollowsTheMessageConvention) {
-  const hexapod_perception::ElevationMap m = smallMap();
+  const hexapod_msgs::ElevationMap m = smallMap();
   const GridLayer layer = ros_layer::layerFromMsg(m, m.elevation, "elevation");
   EXPECT_EQ(layer.rows(), 3);
   EXPECT_EQ(layer.cols(), 2);
@@ -34,7 +34,7 @@ TEST(Conversions, LayerFollowsTheMessageConvention) {
 }
 
 TEST(Conversions, RejectsInconsistentMaps) {
-  hexapod_perception::ElevationMap m = smallMap();
+  hexapod_msgs::ElevationMap m = smallMap();
   m.edge.pop_back();
   EXPECT_THROW(ros_layer::layerFromMsg(m, m.edge, "edge"), std::invalid_argument);
   m = smallMap();
@@ -47,11 +47,11 @@ TEST(Conversions, RejectsInconsistentMaps) {
 }
 
 TEST(Conversions, PlanEchoesTheRequest) {
-  FootholdRequest req;
+  hexapod_msgs::FootholdRequest req;
   req.header.stamp = ros::Time(12.5);
   req.header.frame_id = "odom";
   req.step_id = 9;
-  req.swing_group = FootholdRequest::GROUP_B;
+  req.swing_group = hexapod_msgs::FootholdRequest::GROUP_B;
   req.legs = {1, 3, 5};
   req.preplanned.resize(3);
   req.preplanned[1].x = 0.3;
@@ -64,24 +64,24 @@ TEST(Conversions, PlanEchoesTheRequest) {
   res.cost_after = 0.25;
   res.iterations = 17;
   res.solve_time = 1e-5;
-  const FootholdPlan plan = ros_layer::planFromResult(req, res);
+  const hexapod_msgs::FootholdPlan plan = ros_layer::planFromResult(req, res);
   EXPECT_EQ(plan.header.stamp, req.header.stamp);
   EXPECT_EQ(plan.step_id, 9u);
-  EXPECT_EQ(plan.swing_group, FootholdRequest::GROUP_B);
+  EXPECT_EQ(plan.swing_group, hexapod_msgs::FootholdRequest::GROUP_B);
   EXPECT_EQ(plan.legs, req.legs);
   EXPECT_EQ(plan.preplanned[1].x, 0.3);
   EXPECT_EQ(plan.footholds[2].y, 8.0);
-  EXPECT_EQ(plan.status, FootholdPlan::STATUS_MAX_ITERATIONS);
+  EXPECT_EQ(plan.status, hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS);
   EXPECT_EQ(plan.solver, "lm");
   EXPECT_EQ(plan.iterations, 17u);
-  const FootholdPlan fallback = ros_layer::fallbackPlan(req, FootholdStatus::kNoMap, "no map", "lbfgs");
-  EXPECT_EQ(fallback.status, FootholdPlan::STATUS_NO_MAP);
+  const hexapod_msgs::FootholdPlan fallback = ros_layer::fallbackPlan(req, FootholdStatus::kNoMap, "no map", "lbfgs");
+  EXPECT_EQ(fallback.status, hexapod_msgs::FootholdPlan::STATUS_NO_MAP);
   ASSERT_EQ(fallback.footholds.size(), 3u);
   EXPECT_EQ(fallback.footholds[1].x, 0.3);
 }
 
 TEST(Conversions, PreplannedFromRequest) {
-  FootholdRequest req;
+  hexapod_msgs::FootholdRequest req;
   req.preplanned.resize(2);
   req.preplanned[1].x = 1.0;
   req.preplanned[1].y = 2.0;

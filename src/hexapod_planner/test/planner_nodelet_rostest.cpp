@@ -9,9 +9,9 @@
 #include "hexapod_planner/synthetic_terrain.h"
 
 #include <gtest/gtest.h>
-#include <hexapod_perception/ElevationMap.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/ElevationMap.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -24,8 +24,8 @@ namespace {
 class PlannerNodeletTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    request_pub_ = nh_.advertise<FootholdRequest>("foothold_request", 10);
-    map_pub_ = nh_.advertise<hexapod_perception::ElevationMap>("elevation_map", 1, true);
+    request_pub_ = nh_.advertise<hexapod_msgs::FootholdRequest>("foothold_request", 10);
+    map_pub_ = nh_.advertise<hexapod_msgs::ElevationMap>("elevation_map", 1, true);
     plan_sub_ = nh_.subscribe("foothold_plan", 10, &PlannerNodeletTest::onPlan, this);
     costmap_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("planner/costmap", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -46,7 +46,7 @@ class PlannerNodeletTest : public ::testing::Test {
     ASSERT_GT(request_pub_.getNumSubscribers(), 0u) << "the planner nodelet did not subscribe /foothold_request";
   }
 
-  void onPlan(const FootholdPlan::ConstPtr& plan) {
+  void onPlan(const hexapod_msgs::FootholdPlan::ConstPtr& plan) {
     std::lock_guard<std::mutex> lock(mutex_);
     plans_.push_back(plan);
   }
@@ -54,7 +54,7 @@ class PlannerNodeletTest : public ::testing::Test {
   /// Publishes @p request (re-sending every 0.5 s) until a plan for its step arrives that satisfies
   /// @p accept; returns it (null on timeout).
   template <typename Accept>
-  FootholdPlan::ConstPtr solve(const FootholdRequest& request, Accept accept) {
+  hexapod_msgs::FootholdPlan::ConstPtr solve(const hexapod_msgs::FootholdRequest& request, Accept accept) {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(15.0);
     ros::WallTime resend;
     while (ros::WallTime::now() < deadline) {
@@ -73,7 +73,7 @@ class PlannerNodeletTest : public ::testing::Test {
     return nullptr;
   }
 
-  static hexapod_perception::ElevationMap stepMap(const ros::Time& stamp) {
+  static hexapod_msgs::ElevationMap stepMap(const ros::Time& stamp) {
     GridGeometry g;
     g.resolution = 0.02;
     g.rows = 100;
@@ -85,7 +85,7 @@ class PlannerNodeletTest : public ::testing::Test {
     box.width = 2.0;
     const GridLayer elevation = makeBoxElevation(g, {box});
     const GridLayer edge = edgeMapFromElevation(elevation);
-    hexapod_perception::ElevationMap map;
+    hexapod_msgs::ElevationMap map;
     map.header.stamp = stamp;
     map.header.frame_id = "odom";
     map.resolution = g.resolution;
@@ -99,12 +99,12 @@ class PlannerNodeletTest : public ::testing::Test {
     return map;
   }
 
-  static FootholdRequest tripodRequest(std::uint32_t step, const ros::Time& stamp) {
-    FootholdRequest r;
+  static hexapod_msgs::FootholdRequest tripodRequest(std::uint32_t step, const ros::Time& stamp) {
+    hexapod_msgs::FootholdRequest r;
     r.header.stamp = stamp;
     r.header.frame_id = "odom";
     r.step_id = step;
-    r.swing_group = FootholdRequest::GROUP_A;
+    r.swing_group = hexapod_msgs::FootholdRequest::GROUP_A;
     r.legs = {0, 2, 4};
     geometry_msgs::Point p;
     p.x = -0.006;  // on the edge, on the low side
@@ -128,15 +128,15 @@ class PlannerNodeletTest : public ::testing::Test {
   nav_msgs::OccupancyGrid::ConstPtr costmap_;
   visualization_msgs::MarkerArray::ConstPtr markers_;
   std::mutex mutex_;
-  std::vector<FootholdPlan::ConstPtr> plans_;
+  std::vector<hexapod_msgs::FootholdPlan::ConstPtr> plans_;
 };
 
 // Runs first (gtest keeps the file order): no map has been published yet.
 TEST_F(PlannerNodeletTest, WithoutMapReturnsNoMapAndPreplanned) {
-  const FootholdRequest request = tripodRequest(7, ros::Time::now());
-  const FootholdPlan::ConstPtr plan = solve(request, [](const FootholdPlan&) { return true; });
+  const hexapod_msgs::FootholdRequest request = tripodRequest(7, ros::Time::now());
+  const hexapod_msgs::FootholdPlan::ConstPtr plan = solve(request, [](const hexapod_msgs::FootholdPlan&) { return true; });
   ASSERT_TRUE(plan) << "no plan received";
-  EXPECT_EQ(plan->status, FootholdPlan::STATUS_NO_MAP) << plan->status_text;
+  EXPECT_EQ(plan->status, hexapod_msgs::FootholdPlan::STATUS_NO_MAP) << plan->status_text;
   ASSERT_EQ(plan->footholds.size(), request.preplanned.size());
   for (std::size_t i = 0; i < request.preplanned.size(); ++i) {
     EXPECT_EQ(plan->footholds[i].x, request.preplanned[i].x);
@@ -148,17 +148,17 @@ TEST_F(PlannerNodeletTest, WithoutMapReturnsNoMapAndPreplanned) {
 
 TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   const ros::Time stamp = ros::Time::now();
-  const hexapod_perception::ElevationMap map = stepMap(stamp);
+  const hexapod_msgs::ElevationMap map = stepMap(stamp);
   map_pub_.publish(map);
-  const FootholdRequest request = tripodRequest(42, stamp + ros::Duration(0.1));
-  const FootholdPlan::ConstPtr plan =
-      solve(request, [](const FootholdPlan& p) { return p.status != FootholdPlan::STATUS_NO_MAP; });
+  const hexapod_msgs::FootholdRequest request = tripodRequest(42, stamp + ros::Duration(0.1));
+  const hexapod_msgs::FootholdPlan::ConstPtr plan =
+      solve(request, [](const hexapod_msgs::FootholdPlan& p) { return p.status != hexapod_msgs::FootholdPlan::STATUS_NO_MAP; });
   ASSERT_TRUE(plan) << "no plan with a map received";
   EXPECT_EQ(plan->step_id, 42u);
   EXPECT_EQ(plan->swing_group, request.swing_group);
   EXPECT_EQ(plan->legs, request.legs);
   EXPECT_EQ(plan->header.stamp, request.header.stamp);
-  EXPECT_EQ(plan->status, FootholdPlan::STATUS_OK) << plan->status_text;
+  EXPECT_EQ(plan->status, hexapod_msgs::FootholdPlan::STATUS_OK) << plan->status_text;
   ASSERT_EQ(plan->footholds.size(), 3u);
 
   // The nodelet's parameters (from its private namespace) give the core configuration.
@@ -222,10 +222,10 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   }
 
   // A request much newer than the map (older than map_timeout): no map, preplanned footholds.
-  const FootholdRequest late = tripodRequest(43, stamp + ros::Duration(params.map_timeout + 5.0));
-  const FootholdPlan::ConstPtr stale = solve(late, [](const FootholdPlan&) { return true; });
+  const hexapod_msgs::FootholdRequest late = tripodRequest(43, stamp + ros::Duration(params.map_timeout + 5.0));
+  const hexapod_msgs::FootholdPlan::ConstPtr stale = solve(late, [](const hexapod_msgs::FootholdPlan&) { return true; });
   ASSERT_TRUE(stale);
-  EXPECT_EQ(stale->status, FootholdPlan::STATUS_NO_MAP) << stale->status_text;
+  EXPECT_EQ(stale->status, hexapod_msgs::FootholdPlan::STATUS_NO_MAP) << stale->status_text;
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(stale->footholds[i].x, late.preplanned[i].x);
 }
 

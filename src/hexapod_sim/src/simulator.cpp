@@ -67,17 +67,6 @@ bool contactAdded(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, 
 
 }  // namespace
 
-JointCommandData JointCommandData::hold(const Eigen::VectorXd& q, double kp, double kd) {
-  JointCommandData c;
-  const auto n = q.size();
-  c.position = q;
-  c.velocity = Eigen::VectorXd::Zero(n);
-  c.effort = Eigen::VectorXd::Zero(n);
-  c.kp = Eigen::VectorXd::Constant(n, kp);
-  c.kd = Eigen::VectorXd::Constant(n, kd);
-  return c;
-}
-
 struct Simulator::Impl {
   /// A rigid body of the multibody: one movable-joint link plus everything welded to it.
   struct Body {

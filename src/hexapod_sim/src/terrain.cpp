@@ -444,20 +444,20 @@ double terrainHeightAt(const Terrain& terrain, double x, double y) {
   return std::isfinite(h) ? h : std::numeric_limits<double>::quiet_NaN();
 }
 
-HeightGrid exportHeightGrid(const Terrain& terrain, double resolution, double x_min, double x_max, double y_min,
-                            double y_max) {
+hexapod_description::GridLayer exportHeightGrid(const Terrain& terrain, double resolution, double x_min, double x_max,
+                                                double y_min, double y_max) {
   if (!(resolution > 0) || !(x_max > x_min) || !(y_max > y_min))
     throw TerrainError("exportHeightGrid: need resolution > 0 and a non-empty range");
-  HeightGrid g;
-  g.resolution = resolution;
-  g.origin = Eigen::Vector2d(x_min, y_min);
-  g.rows = static_cast<int>(std::ceil((x_max - x_min) / resolution - 1e-9));
-  g.cols = static_cast<int>(std::ceil((y_max - y_min) / resolution - 1e-9));
-  g.height.resize(static_cast<size_t>(g.rows) * g.cols);
-  for (int i = 0; i < g.rows; ++i)
-    for (int j = 0; j < g.cols; ++j) {
-      const Eigen::Vector2d p = g.cellCenter(i, j);
-      g.height[static_cast<size_t>(i) * g.cols + j] = static_cast<float>(terrainHeightAt(terrain, p.x(), p.y()));
+  hexapod_description::GridGeometry geometry;
+  geometry.resolution = resolution;
+  geometry.origin = Eigen::Vector2d(x_min, y_min);
+  geometry.rows = static_cast<int>(std::ceil((x_max - x_min) / resolution - 1e-9));
+  geometry.cols = static_cast<int>(std::ceil((y_max - y_min) / resolution - 1e-9));
+  hexapod_description::GridLayer g(geometry, 0.0f);
+  for (int i = 0; i < g.rows(); ++i)
+    for (int j = 0; j < g.cols(); ++j) {
+      const Eigen::Vector2d p = geometry.cellCenter(i, j);
+      g.at(i, j) = static_cast<float>(terrainHeightAt(terrain, p.x(), p.y()));
     }
   return g;
 }

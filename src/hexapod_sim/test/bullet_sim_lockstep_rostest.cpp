@@ -2,8 +2,8 @@
 // answering the last tick, waits while none arrives, and falls back to holding after the timeout.
 #include "stance_ik.h"
 
-#include <hexapod_description/JointCommand.h>
-#include <hexapod_description/LowState.h>
+#include <hexapod_msgs/JointCommand.h>
+#include <hexapod_msgs/LowState.h>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -40,7 +40,7 @@ size_t pending() {
 void connectToSim(ros::Publisher* pub, uint64_t* newest, bool* ok) {
   *ok = false;
   ros::NodeHandle nh;
-  *pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10, false);
+  *pub = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 10, false);
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
   while (pub->getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
   ASSERT_GT(pub->getNumSubscribers(), 0u);
@@ -136,9 +136,9 @@ int main(int argc, char** argv) {
   pnh.getParam("robot_yaml", yaml);
   desc = hexapod_description::loadRobotDescription(urdf, yaml);
   const auto hints = ros::TransportHints().tcpNoDelay();
-  ros::Subscriber s1 = nh.subscribe<hexapod_description::LowState>(
+  ros::Subscriber s1 = nh.subscribe<hexapod_msgs::LowState>(
       "/low_state", 1000,
-      [](const hexapod_description::LowState::ConstPtr& m) {
+      [](const hexapod_msgs::LowState::ConstPtr& m) {
         {
           std::lock_guard<std::mutex> l(mu);
           ticks.push_back(m->tick);

@@ -2,11 +2,11 @@
 // robot holding a standing command stays put, bad commands are rejected and counted, services work.
 #include "stance_ik.h"
 
-#include <hexapod_description/FootContactArray.h>
-#include <hexapod_description/JointCommand.h>
-#include <hexapod_description/LowState.h>
-#include <hexapod_sim/LoadTerrain.h>
-#include <hexapod_sim/ResetRobot.h>
+#include <hexapod_msgs/FootContactArray.h>
+#include <hexapod_msgs/JointCommand.h>
+#include <hexapod_msgs/LowState.h>
+#include <hexapod_msgs/LoadTerrain.h>
+#include <hexapod_msgs/ResetRobot.h>
 
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
@@ -89,7 +89,7 @@ TEST(BulletSim, PublishesEveryTopicAtItsRate) {
 
 TEST(BulletSim, StandingCommandHoldsThePoseFor10s) {
   ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10);
+  ros::Publisher pub = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 10);
   const auto cmd = hexapod_sim_test::standingCommand(desc);
   ros::WallTimer timer = nh.createWallTimer(ros::WallDuration(0.02), [&](const ros::WallTimerEvent&) { pub.publish(cmd); });
   const double start = rec.clock;
@@ -113,7 +113,7 @@ TEST(BulletSim, StandingCommandHoldsThePoseFor10s) {
 
 TEST(BulletSim, BadCommandsAreRejectedAndCounted) {
   ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<hexapod_description::JointCommand>("/joint_command", 10);
+  ros::Publisher pub = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 10);
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(5.0);
   while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
   const uint64_t before = rec.rejected;
@@ -142,12 +142,12 @@ TEST(BulletSim, BadCommandsAreRejectedAndCounted) {
 TEST(BulletSim, ServicesResetAndReportBadTerrain) {
   ros::NodeHandle nh;
   ASSERT_TRUE(ros::service::waitForService("/bullet_sim/load_terrain", 10000));
-  hexapod_sim::LoadTerrain lt;
+  hexapod_msgs::LoadTerrain lt;
   lt.request.path = "/nonexistent/terrain.yaml";
   ASSERT_TRUE(ros::service::call("/bullet_sim/load_terrain", lt));
   EXPECT_FALSE(lt.response.success);
   EXPECT_NE(lt.response.message.find("/nonexistent/terrain.yaml"), std::string::npos);
-  hexapod_sim::ResetRobot rr;
+  hexapod_msgs::ResetRobot rr;
   rr.request.pose.position.x = 1.0;
   rr.request.pose.position.z = 0.3;
   rr.request.pose.orientation.w = 1.0;
@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
     rec.add("clock", m->clock);
     rec.clock = m->clock.toSec();
   }, ros::VoidConstPtr(), hints));
-  subs.push_back(nh.subscribe<hexapod_description::LowState>("/low_state", 5000, [](const hexapod_description::LowState::ConstPtr& m) {
+  subs.push_back(nh.subscribe<hexapod_msgs::LowState>("/low_state", 5000, [](const hexapod_msgs::LowState::ConstPtr& m) {
     rec.add("low_state", m->header.stamp);
     // one tick, whole: stamp = tick * dt, every joint, every foot, the IMU in base_link
     const bool ok = std::abs(m->header.stamp.toSec() - 1e-3 * static_cast<double>(m->tick)) < 1e-9 &&
@@ -201,8 +201,8 @@ int main(int argc, char** argv) {
   subs.push_back(nh.subscribe<sensor_msgs::JointState>("/joint_states", 5000, [](const sensor_msgs::JointState::ConstPtr& m) {
     rec.add("joint_states", m->header.stamp);
   }, ros::VoidConstPtr(), hints));
-  subs.push_back(nh.subscribe<hexapod_description::FootContactArray>(
-      "/foot_contacts", 5000, [](const hexapod_description::FootContactArray::ConstPtr& m) { rec.add("foot_contacts", m->header.stamp); },
+  subs.push_back(nh.subscribe<hexapod_msgs::FootContactArray>(
+      "/foot_contacts", 5000, [](const hexapod_msgs::FootContactArray::ConstPtr& m) { rec.add("foot_contacts", m->header.stamp); },
       ros::VoidConstPtr(), hints));
   subs.push_back(nh.subscribe<sensor_msgs::Imu>("/imu/data", 5000, [](const sensor_msgs::Imu::ConstPtr& m) {
     rec.add("imu", m->header.stamp);

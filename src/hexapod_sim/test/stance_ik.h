@@ -3,17 +3,17 @@
 // planar two-link IK written here, independent of the simulator's own helper.
 #pragma once
 
-#include <hexapod_description/JointCommand.h>
+#include <hexapod_msgs/JointCommand.h>
 #include <hexapod_description/robot_description.h>
 
 #include <cmath>
 
 namespace hexapod_sim_test {
 
-inline hexapod_description::JointCommand standingCommand(const hexapod_description::RobotDescription& desc,
+inline hexapod_msgs::JointCommand standingCommand(const hexapod_description::RobotDescription& desc,
                                                          double kp = 200.0, double kd = 4.0, double reach = 0.24,
                                                          double depth = 0.23) {
-  hexapod_description::JointCommand c;
+  hexapod_msgs::JointCommand c;
   c.name = desc.jointNames();
   for (const auto& leg : desc.legs) {
     const double coxa = leg.joints[1].origin.translation().norm();

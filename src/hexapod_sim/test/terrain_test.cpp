@@ -19,11 +19,11 @@ double agreement(const std::string& file, double tol, int* compared) {
   cfg.spawn_position = Eigen::Vector3d(200, 200, 0.3);  // keep the robot out of the rays
   const Terrain t = loadTerrainFile(file);
   Simulator sim(desc, t, cfg);
-  const HeightGrid g = exportHeightGrid(t, 0.02, -1.0, 5.0, -1.2, 1.2);
+  const hexapod_description::GridLayer g = exportHeightGrid(t, 0.02, -1.0, 5.0, -1.2, 1.2);
   int ok = 0, n = 0;
-  for (int i = 0; i < g.rows; i += 2)
-    for (int j = 0; j < g.cols; j += 2) {
-      const Eigen::Vector2d c = g.cellCenter(i, j);
+  for (int i = 0; i < g.rows(); i += 2)
+    for (int j = 0; j < g.cols(); j += 2) {
+      const Eigen::Vector2d c = g.geometry().cellCenter(i, j);
       const double top = 5.0, bottom = -5.0;
       const double f = sim.rayTest(Eigen::Vector3d(c.x(), c.y(), top), Eigen::Vector3d(c.x(), c.y(), bottom));
       const double z = f <= 1.0 ? top + f * (bottom - top) : std::nan("");
@@ -56,12 +56,12 @@ TEST(Terrain, StripsAreThePapersCourse) {
   ASSERT_GE(t.boxes.size(), 5u);
   // along the centre line: the first strip starts ~0.6 m ahead, strips 0.18-0.22 m wide (along x,
   // up to the yaw jitter), 0.12 m high, gaps 0.3-0.5 m
-  const HeightGrid g = exportHeightGrid(t, 0.002, 0.0, 6.0, -0.001, 0.001);
+  const hexapod_description::GridLayer g = exportHeightGrid(t, 0.002, 0.0, 6.0, -0.001, 0.001);
   std::vector<std::pair<double, double>> strips;
   bool on = false;
   double start = 0;
-  for (int i = 0; i < g.rows; ++i) {
-    const double x = g.cellCenter(i, 0).x();
+  for (int i = 0; i < g.rows(); ++i) {
+    const double x = g.geometry().cellCenter(i, 0).x();
     const bool high = g.at(i, 0) > 0.06;
     if (high && !on) start = x;
     if (!high && on) strips.emplace_back(start, x);

@@ -5,9 +5,9 @@
 #include <ros/ros.h>
 
 #include <geometry_msgs/Twist.h>
-#include <hexapod_control/GaitState.h>
-#include <hexapod_description/FootContactArray.h>
-#include <hexapod_planner/FootholdPlan.h>
+#include <hexapod_msgs/GaitState.h>
+#include <hexapod_msgs/FootContactArray.h>
+#include <hexapod_msgs/FootholdPlan.h>
 #include <hexapod_sim/terrain.h>
 #include <hexapod_sim/walk_metrics.h>
 #include <nav_msgs/Odometry.h>
@@ -69,10 +69,10 @@ class WalkExperiment {
       have_start_time_ = true;
     }
   }
-  void onGait(const hexapod_control::GaitState::ConstPtr& m) { gait_ = m; }
-  void onPlan(const hexapod_planner::FootholdPlan::ConstPtr& m) {
+  void onGait(const hexapod_msgs::GaitState::ConstPtr& m) { gait_ = m; }
+  void onPlan(const hexapod_msgs::FootholdPlan::ConstPtr& m) {
     if (phase_ == Phase::kWalk) ++plan_status_[m->status];
-    if (phase_ == Phase::kWalk && m->status == hexapod_planner::FootholdPlan::STATUS_OK) {
+    if (phase_ == Phase::kWalk && m->status == hexapod_msgs::FootholdPlan::STATUS_OK) {
       double moved = 0;
       for (size_t k = 0; k < m->footholds.size() && k < m->preplanned.size(); ++k)
         moved += std::hypot(m->footholds[k].x - m->preplanned[k].x, m->footholds[k].y - m->preplanned[k].y);
@@ -81,7 +81,7 @@ class WalkExperiment {
     }
   }
 
-  void onContacts(const hexapod_description::FootContactArray::ConstPtr& m) {
+  void onContacts(const hexapod_msgs::FootContactArray::ConstPtr& m) {
     if (!odom_) return;
     const size_t n = m->contacts.size();
     if (!metrics_) metrics_ = std::make_unique<hexapod_sim::WalkMetrics>(static_cast<int>(n), terrain_.get());
@@ -115,7 +115,7 @@ class WalkExperiment {
     const bool fell = metrics_ && metrics_->totals().fell;
     switch (phase_) {
       case Phase::kWaitStanding: {
-        const bool standing = gait_ && gait_->mode == hexapod_control::GaitState::MODE_STANDING;
+        const bool standing = gait_ && gait_->mode == hexapod_msgs::GaitState::MODE_STANDING;
         if (standing && now - start_time_ >= stand_time_) {
           phase_ = Phase::kWalk;
           walk_start_t_ = now;
@@ -197,7 +197,7 @@ class WalkExperiment {
   ros::Subscriber contacts_sub_, odom_sub_, gait_sub_, plan_sub_;
   ros::Timer timer_;
   nav_msgs::Odometry::ConstPtr odom_;
-  hexapod_control::GaitState::ConstPtr gait_;
+  hexapod_msgs::GaitState::ConstPtr gait_;
   Phase phase_ = Phase::kWaitStanding;
   bool have_start_time_ = false;
   double start_time_ = 0, walk_start_t_ = 0, walk_end_t_ = 0, x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0;

@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
-#include <hexapod_control/GaitState.h>
-#include <hexapod_description/FootContactArray.h>
-#include <hexapod_description/JointCommand.h>
-#include <hexapod_description/LowState.h>
-#include <hexapod_perception/ElevationMap.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/GaitState.h>
+#include <hexapod_msgs/FootContactArray.h>
+#include <hexapod_msgs/JointCommand.h>
+#include <hexapod_msgs/LowState.h>
+#include <hexapod_msgs/ElevationMap.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 
 #include <cmath>
 #include <limits>
@@ -49,7 +49,7 @@ geometry_msgs::Point point(double x, double y, double z) {
 }  // namespace
 
 TEST(MsgRoundTrip, JointCommand) {
-  hexapod_description::JointCommand m;
+  hexapod_msgs::JointCommand m;
   m.header.stamp = ros::Time(12, 345);
   m.header.frame_id = "base_link";
   m.tick = 1234567890123ull;
@@ -65,11 +65,11 @@ TEST(MsgRoundTrip, JointCommand) {
 }
 
 TEST(MsgRoundTrip, FootContactArray) {
-  hexapod_description::FootContactArray m;
+  hexapod_msgs::FootContactArray m;
   m.header.frame_id = "odom";
   m.tick = 42;
   for (int i = 0; i < 6; ++i) {
-    hexapod_description::FootContact c;
+    hexapod_msgs::FootContact c;
     c.foot = "leg" + std::to_string(i);
     c.in_contact = i % 2;
     c.normal_force = 80.0 + i;
@@ -82,7 +82,7 @@ TEST(MsgRoundTrip, FootContactArray) {
 }
 
 TEST(MsgRoundTrip, LowState) {
-  hexapod_description::LowState m;
+  hexapod_msgs::LowState m;
   m.header.stamp = ros::Time(3, 1000000);
   m.header.frame_id = "odom";
   m.tick = 3001;
@@ -101,7 +101,7 @@ TEST(MsgRoundTrip, LowState) {
   m.imu.linear_acceleration.z = 9.81;
   m.imu.orientation_covariance[0] = 1e-9;
   for (int i = 0; i < 6; ++i) {
-    hexapod_description::FootContact c;
+    hexapod_msgs::FootContact c;
     c.foot = "leg" + std::to_string(i);
     c.in_contact = i % 3 != 0;
     c.normal_force = 40.0 * i;
@@ -113,7 +113,7 @@ TEST(MsgRoundTrip, LowState) {
 }
 
 TEST(MsgRoundTrip, ElevationMapKeepsNaN) {
-  hexapod_perception::ElevationMap m;
+  hexapod_msgs::ElevationMap m;
   m.header.frame_id = "odom";
   m.resolution = 0.02;
   m.rows = 100;
@@ -128,17 +128,17 @@ TEST(MsgRoundTrip, ElevationMapKeepsNaN) {
 }
 
 TEST(MsgRoundTrip, FootholdRequestAndPlan) {
-  hexapod_planner::FootholdRequest q;
+  hexapod_msgs::FootholdRequest q;
   q.header.frame_id = "odom";
   q.step_id = 7;
-  q.swing_group = hexapod_planner::FootholdRequest::GROUP_B;
+  q.swing_group = hexapod_msgs::FootholdRequest::GROUP_B;
   q.legs = {1, 3, 5};
   q.preplanned = {point(0.3, -0.3, 0), point(-0.2, 0.3, 0), point(0.4, 0.3, 0.12)};
   q.max_adjustment = 0.06;
   q.deadline = 0.05;
   roundTrip(q, "rt/foothold_request");
 
-  hexapod_planner::FootholdPlan p;
+  hexapod_msgs::FootholdPlan p;
   p.header = q.header;
   p.step_id = q.step_id;
   p.swing_group = q.swing_group;
@@ -147,7 +147,7 @@ TEST(MsgRoundTrip, FootholdRequestAndPlan) {
   p.footholds = {point(0.31, -0.3, 0), point(-0.2, 0.32, 0), point(0.45, 0.3, 0.12)};
   p.cost_before = 1.0;
   p.cost_after = 0.1;
-  p.status = hexapod_planner::FootholdPlan::STATUS_OK;
+  p.status = hexapod_msgs::FootholdPlan::STATUS_OK;
   p.status_text = "converged";
   p.solver = "lbfgs";
   p.iterations = 9;
@@ -156,9 +156,9 @@ TEST(MsgRoundTrip, FootholdRequestAndPlan) {
 }
 
 TEST(MsgRoundTrip, GaitState) {
-  hexapod_control::GaitState m;
+  hexapod_msgs::GaitState m;
   m.header.frame_id = "odom";
-  m.mode = hexapod_control::GaitState::MODE_WALKING;
+  m.mode = hexapod_msgs::GaitState::MODE_WALKING;
   m.step_id = 3;
   m.swing_group = 0;
   m.phase = 0.25;

@@ -5,10 +5,10 @@
 #include <ros/ros.h>
 
 #include <geometry_msgs/Twist.h>
-#include <hexapod_control/GaitState.h>
-#include <hexapod_perception/ElevationMap.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/GaitState.h>
+#include <hexapod_msgs/ElevationMap.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 #include <nav_msgs/Odometry.h>
 
 #include <atomic>
@@ -20,7 +20,7 @@ namespace {
 struct Recorder {
   std::mutex mu;
   nav_msgs::Odometry::ConstPtr odom;
-  hexapod_control::GaitState::ConstPtr gait;
+  hexapod_msgs::GaitState::ConstPtr gait;
   int maps = 0, requests = 0, plans = 0, plans_ok = 0;
   double min_height = 1e9, max_tilt = 0;
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
@@ -32,7 +32,7 @@ struct Recorder {
     max_tilt = std::max(max_tilt, std::acos(std::max(-1.0, std::min(1.0, zz))));
     min_height = std::min(min_height, m->pose.pose.position.z);
   }
-  void onGait(const hexapod_control::GaitState::ConstPtr& m) {
+  void onGait(const hexapod_msgs::GaitState::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mu);
     gait = m;
   }
@@ -70,18 +70,18 @@ TEST(Stack, StandsAndWalks) {
   auto hints = ros::TransportHints().tcpNoDelay();
   auto s1 = nh.subscribe("ground_truth/odom", 10, &Recorder::onOdom, &rec, hints);
   auto s2 = nh.subscribe("gait_state", 10, &Recorder::onGait, &rec);
-  auto s3 = nh.subscribe<hexapod_perception::ElevationMap>("elevation_map", 2, [&](const auto&) { ++rec.maps; });
-  auto s4 = nh.subscribe<hexapod_planner::FootholdRequest>("foothold_request", 10, [&](const auto&) { ++rec.requests; });
-  auto s5 = nh.subscribe<hexapod_planner::FootholdPlan>("foothold_plan", 10, [&](const hexapod_planner::FootholdPlan::ConstPtr& p) {
+  auto s3 = nh.subscribe<hexapod_msgs::ElevationMap>("elevation_map", 2, [&](const auto&) { ++rec.maps; });
+  auto s4 = nh.subscribe<hexapod_msgs::FootholdRequest>("foothold_request", 10, [&](const auto&) { ++rec.requests; });
+  auto s5 = nh.subscribe<hexapod_msgs::FootholdPlan>("foothold_plan", 10, [&](const hexapod_msgs::FootholdPlan::ConstPtr& p) {
     ++rec.plans;
-    if (p->status == hexapod_planner::FootholdPlan::STATUS_OK || p->status == hexapod_planner::FootholdPlan::STATUS_MAX_ITERATIONS) ++rec.plans_ok;
+    if (p->status == hexapod_msgs::FootholdPlan::STATUS_OK || p->status == hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS) ++rec.plans_ok;
   });
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
 
   ASSERT_TRUE(waitFor([&] { return simNow(rec) > 0; }, 60)) << "no /ground_truth/odom from the simulator";
   ASSERT_TRUE(waitFor([&] {
     std::lock_guard<std::mutex> l(rec.mu);
-    return rec.gait && rec.gait->mode == hexapod_control::GaitState::MODE_STANDING;
+    return rec.gait && rec.gait->mode == hexapod_msgs::GaitState::MODE_STANDING;
   }, 120)) << "the controller never reported MODE_STANDING";
   // stand a second
   const double t_stand = simNow(rec);
@@ -107,7 +107,7 @@ TEST(Stack, StandsAndWalks) {
   EXPECT_LT(std::abs(dy), 0.15 * std::max(dx, 0.1)) << "lateral drift";
   EXPECT_GT(rec.min_height, min_height) << "the body came down: fall";
   EXPECT_LT(rec.max_tilt, 0.35) << "the body tilted by " << rec.max_tilt << " rad";
-  EXPECT_NE(rec.gait->mode, hexapod_control::GaitState::MODE_DAMPING) << "the controller went into its safe damping mode";
+  EXPECT_NE(rec.gait->mode, hexapod_msgs::GaitState::MODE_DAMPING) << "the controller went into its safe damping mode";
   if (!blind) {
     EXPECT_GT(rec.maps, 10) << "perception published too few elevation maps";
     EXPECT_GT(rec.requests, 5) << "the controller sent too few foothold requests";

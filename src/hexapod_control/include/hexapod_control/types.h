@@ -1,6 +1,8 @@
 // Plain data exchanged between the controller and whatever runs it (ROS layer, closed-loop harness).
 #pragma once
 
+#include "hexapod_description/robot_types.h"
+
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
@@ -11,13 +13,7 @@
 namespace hexapod_control {
 
 /// Contact of one foot as the simulator (or a contact estimator) reports it.
-struct FootContactState {
-  bool in_contact = false;
-  double normal_force = 0.0;                          ///< [N]
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< world (odom) [m]
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, terrain -> foot
-  double slip_speed = 0.0;                            ///< [m/s]
-};
+using hexapod_description::FootContactState;
 
 /// Measured robot state, everything in the world (odom) frame unless noted.
 struct RobotState {
@@ -38,17 +34,8 @@ struct VelocityCommand {
   bool isZero(double eps = 1e-6) const { return std::abs(vx) < eps && std::abs(vy) < eps && std::abs(yaw_rate) < eps; }
 };
 
-/// One actuator command per joint (paper Eq. 23): tau = effort + kp (position - q) + kd (velocity - qd).
-struct JointCommandData {
-  Eigen::VectorXd position, velocity, effort, kp, kd;
-  void resize(int n) {
-    position.setZero(n);
-    velocity.setZero(n);
-    effort.setZero(n);
-    kp.setZero(n);
-    kd.setZero(n);
-  }
-};
+/// One actuator command per joint (paper Eq. 23).
+using hexapod_description::JointCommandData;
 
 /// Terrain height [m] at world (x, y), NaN when unknown; e.g. backed by an elevation map.
 using HeightFunction = std::function<double(double x, double y)>;

@@ -9,15 +9,15 @@
 #include "hexapod_control/controller.h"
 #include "hexapod_control/ros/params.h"
 
-#include <hexapod_control/GaitState.h>
-#include <hexapod_description/FootContactArray.h>
-#include <hexapod_description/JointCommand.h>
-#include <hexapod_description/LowState.h>
+#include <hexapod_msgs/GaitState.h>
+#include <hexapod_msgs/FootContactArray.h>
+#include <hexapod_msgs/JointCommand.h>
+#include <hexapod_msgs/LowState.h>
 #include <hexapod_description/robot_description.h>
 #include <hexapod_description/ros/geometry_conversions.h>
-#include <hexapod_perception/ElevationMap.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/ElevationMap.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
@@ -72,9 +72,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     joint_names_ = robot_.jointNames();
     for (int i = 0; i < robot_.numLegs(); ++i) foot_index_[robot_.legs[i].foot_link] = i;
 
-    cmd_pub_ = nh.advertise<hexapod_description::JointCommand>("/joint_command", 1000);  // slow listeners must not lose ticks
-    gait_pub_ = nh.advertise<hexapod_control::GaitState>("/gait_state", 10);
-    request_pub_ = nh.advertise<hexapod_planner::FootholdRequest>("/foothold_request", 10);
+    cmd_pub_ = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 1000);  // slow listeners must not lose ticks
+    gait_pub_ = nh.advertise<hexapod_msgs::GaitState>("/gait_state", 10);
+    request_pub_ = nh.advertise<hexapod_msgs::FootholdRequest>("/foothold_request", 10);
     marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
     const auto hints = ros::TransportHints().tcpNoDelay();
     // The tick's inputs go to a queue of their own, served by a thread of their own: a message wakes that
@@ -105,7 +105,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
 
  private:
   // ---- inputs --------------------------------------------------------------------------------------
-  void onLowState(const hexapod_description::LowState::ConstPtr& m) {
+  void onLowState(const hexapod_msgs::LowState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     takeLowState(m);
   }
@@ -126,7 +126,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (!js_ || !imu_ || !fc_) return;
     const ros::Time stamp = fc_->header.stamp;  // the tick counter comes with the contacts
     if (js_->header.stamp != stamp || imu_->header.stamp != stamp || (low_ && low_->tick == fc_->tick)) return;
-    const auto low = boost::make_shared<hexapod_description::LowState>();
+    const auto low = boost::make_shared<hexapod_msgs::LowState>();
     low->header = fc_->header;
     low->tick = fc_->tick;
     low->joints = *js_;
@@ -134,7 +134,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     low->contacts = fc_->contacts;
     takeLowState(low);
   }
-  void takeLowState(const hexapod_description::LowState::ConstPtr& m) {  // under mutex_
+  void takeLowState(const hexapod_msgs::LowState::ConstPtr& m) {  // under mutex_
     if (index_.empty()) {
       index_.assign(joint_names_.size(), -1);
       for (size_t k = 0; k < joint_names_.size(); ++k)
@@ -171,10 +171,10 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     c.yaw_rate = std::clamp(c.yaw_rate, -cc.max_yaw_rate, cc.max_yaw_rate);
     cmd_ = c;
   }
-  void onPlan(const hexapod_planner::FootholdPlan::ConstPtr& m) {
+  void onPlan(const hexapod_msgs::FootholdPlan::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (m->status != hexapod_planner::FootholdPlan::STATUS_OK &&
-        m->status != hexapod_planner::FootholdPlan::STATUS_MAX_ITERATIONS) {
+    if (m->status != hexapod_msgs::FootholdPlan::STATUS_OK &&
+        m->status != hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS) {
       ++plans_ignored_;
       return;  // the planner fell back to the preplanned footholds: keep Eq. 3 live
     }
@@ -191,7 +191,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     for (const auto& p : m->footholds) f.push_back(toEigen(p));
     if (!controller_->applyPlan(m->step_id, legs, f)) ++plans_late_;
   }
-  void onMap(const hexapod_perception::ElevationMap::ConstPtr& m) {
+  void onMap(const hexapod_msgs::ElevationMap::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     map_ = m;
   }
@@ -260,8 +260,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     }
     const bool stale = !odom_ || now_ - odom_->header.stamp.toSec() > params_.stale_timeout;
     // Published as a shared pointer: a simulator in this nodelet manager takes it without copy or serialisation.
-    const auto cmd_ptr = boost::make_shared<hexapod_description::JointCommand>();
-    hexapod_description::JointCommand& cmd = *cmd_ptr;
+    const auto cmd_ptr = boost::make_shared<hexapod_msgs::JointCommand>();
+    hexapod_msgs::JointCommand& cmd = *cmd_ptr;
     cmd.header.stamp = stamp;
     cmd.tick = tick;
     cmd.name = joint_names_;
@@ -327,8 +327,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       // One damping command so an actuator that runs on keeps only damping.
       const int nj = static_cast<int>(joint_names_.size());
       const sensor_msgs::JointState& js = low_->joints;
-      const auto cmd_ptr = boost::make_shared<hexapod_description::JointCommand>();
-      hexapod_description::JointCommand& cmd = *cmd_ptr;
+      const auto cmd_ptr = boost::make_shared<hexapod_msgs::JointCommand>();
+      hexapod_msgs::JointCommand& cmd = *cmd_ptr;
       cmd.header.stamp = low_->header.stamp;
       cmd.tick = last_tick_;
       cmd.name = joint_names_;
@@ -347,7 +347,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
 
   // ---- outputs -------------------------------------------------------------------------------------
   void publishRequest(const FootholdRequestData& r) {  // from update(), under mutex_
-    hexapod_planner::FootholdRequest m;
+    hexapod_msgs::FootholdRequest m;
     m.header.stamp = ros::Time(r.stamp);
     m.header.frame_id = "odom";
     m.step_id = r.step_id;
@@ -364,7 +364,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   }
 
   void publishGaitState(const ros::Time& stamp) {
-    hexapod_control::GaitState g;
+    hexapod_msgs::GaitState g;
     g.header.stamp = stamp;
     g.header.frame_id = "odom";
     g.mode = static_cast<uint8_t>(controller_->mode());
@@ -384,7 +384,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       g.foot_target.push_back(toPoint(l.target));
       g.force.push_back(toVector3(l.force));
     }
-    g.swing_group = static_cast<uint8_t>(any_swing && group >= 0 ? group : int{hexapod_control::GaitState::SWING_NONE});
+    g.swing_group = static_cast<uint8_t>(any_swing && group >= 0 ? group : int{hexapod_msgs::GaitState::SWING_NONE});
     g.phase = phase;
     const BodyState& b = controller_->bodyTarget();
     g.body_target.position = toPoint(b.position);
@@ -486,12 +486,12 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   ros::Publisher cmd_pub_, gait_pub_, request_pub_, marker_pub_;
   ros::Subscriber low_state_sub_, js_sub_, imu_sub_, fc_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
   ros::WallTimer watchdog_;
-  hexapod_description::LowState::ConstPtr low_;
+  hexapod_msgs::LowState::ConstPtr low_;
   sensor_msgs::JointState::ConstPtr js_;  // node/input = sensor_topics
   sensor_msgs::Imu::ConstPtr imu_;
-  hexapod_description::FootContactArray::ConstPtr fc_;
+  hexapod_msgs::FootContactArray::ConstPtr fc_;
   nav_msgs::Odometry::ConstPtr odom_;
-  hexapod_perception::ElevationMap::ConstPtr map_;
+  hexapod_msgs::ElevationMap::ConstPtr map_;
   VelocityCommand cmd_;
   ros::WallTime last_low_wall_;
   bool low_stale_ = false, have_tick_ = false, initialised_ = false, pending_ = false;

@@ -3,6 +3,7 @@
 // stays the single source of lengths, masses and limits.
 #pragma once
 
+#include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include <array>
@@ -65,6 +66,13 @@ struct RobotDescription {
   /// Joint names in leg order (leg 0 hip, thigh, shank, leg 1 ...), the order of every joint vector.
   std::vector<std::string> jointNames() const;
 };
+
+/// Joint angles of the nominal stance, in the order of jointNames(): for each leg hip yaw 0, and the foot
+/// centre `reach` [m] from the hip yaw axis along the leg's mounting direction and `depth` [m] below the
+/// hip, knee up (planar two-link IK in the leg's vertical plane). The one stance IK of the stack: the
+/// simulator's spawn pose, the stance publisher and the tests all use it. Throws DescriptionError naming
+/// the leg when the stance is out of reach.
+Eigen::VectorXd stanceJointPositions(const RobotDescription& robot, double reach, double depth);
 
 /// Loads the URDF at `urdf_path` and the semantics at `robot_yaml_path`; throws DescriptionError.
 RobotDescription loadRobotDescription(const std::string& urdf_path, const std::string& robot_yaml_path);

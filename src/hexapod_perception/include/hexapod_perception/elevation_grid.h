@@ -3,7 +3,7 @@
 /// @brief Robot-centric elevation grid ("heightmap", 100x50 cells of 2 cm in paper Section 3.2) read
 ///        from the TerrainMap's column index, and the height-difference (edge) map computed from it.
 ///
-/// Grid convention (= hexapod_perception/ElevationMap.msg): axis-aligned in the map frame, cell
+/// Grid convention (= hexapod_msgs/ElevationMap.msg): axis-aligned in the map frame, cell
 /// (i, j) covers x in [origin_x + i*res, origin_x + (i+1)*res), y likewise with j; row-major
 /// value(i, j) = layer[i*cols + j]; NaN = unknown. The origin is snapped to multiples of the
 /// resolution so a cell is the same world square whatever the robot's position.

@@ -1,4 +1,4 @@
-/// ElevationMapNodelet: shared TerrainMap -> /elevation_map (hexapod_perception/ElevationMap) once
+/// ElevationMapNodelet: shared TerrainMap -> /elevation_map (hexapod_msgs/ElevationMap) once
 /// per fused cloud (i.e. at the camera rate), centred on base_link; rviz views (coloured
 /// PointCloud2, edge OccupancyGrid, occupied-voxel MarkerArray, all rate-limited); ~clear_map.
 /// When the camera stops, it keeps publishing at idle_publish_rate with the window following the
@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <hexapod_perception/ElevationMap.h>
+#include <hexapod_msgs/ElevationMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -58,7 +58,7 @@ class ElevationMapNodelet : public nodelet::Nodelet {
       throw;
     }
     tf_buffer_ = ros_layer::acquireTfBuffer(nh);  // shared with the other perception nodelet of this process
-    map_pub_ = nh.advertise<hexapod_perception::ElevationMap>("/elevation_map", 5);
+    map_pub_ = nh.advertise<hexapod_msgs::ElevationMap>("/elevation_map", 5);
     points_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("points", 2);
     edges_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("edges", 2);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/octomap/occupied", 1);
@@ -131,7 +131,7 @@ class ElevationMapNodelet : public nodelet::Nodelet {
       buildElevationGrid(shared_->map, params_.grid, params_.edge, robot, yaw, grid);
     }
     const ros::WallTime t1 = ros::WallTime::now();
-    hexapod_perception::ElevationMapPtr msg(new hexapod_perception::ElevationMap);
+    hexapod_msgs::ElevationMapPtr msg(new hexapod_msgs::ElevationMap);
     msg->header.frame_id = params_.map_frame;
     msg->header.stamp = stamp;
     msg->resolution = grid.resolution;
@@ -144,7 +144,7 @@ class ElevationMapNodelet : public nodelet::Nodelet {
     msg->robot.z = robot.z();
     msg->elevation = grid.elevation;
     msg->edge = grid.edge;
-    map_pub_.publish(hexapod_perception::ElevationMapConstPtr(msg));
+    map_pub_.publish(hexapod_msgs::ElevationMapConstPtr(msg));
     const ros::WallTime t2 = ros::WallTime::now();
     const double latency_ms = stamp.isZero() ? 0.0 : (ros::Time::now() - stamp).toSec() * 1e3;
     {

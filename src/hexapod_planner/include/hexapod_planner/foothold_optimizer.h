@@ -47,7 +47,7 @@ std::string toString(SolverType type);
 /// Inverse of toString(); throws std::invalid_argument listing the allowed names.
 SolverType solverFromString(const std::string& name);
 
-/// Outcome codes; numerically identical to hexapod_planner/FootholdPlan's STATUS_* constants.
+/// Outcome codes; numerically identical to hexapod_msgs/FootholdPlan's STATUS_* constants.
 enum class FootholdStatus : std::uint8_t {
   kOk = 0,             ///< converged, or the start was already stationary
   kMaxIterations = 1,  ///< iteration or time limit: the best feasible point found (never worse than h_pre)

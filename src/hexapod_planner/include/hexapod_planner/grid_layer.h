@@ -2,7 +2,7 @@
  * @file grid_layer.h
  * @brief A single-layer, axis-aligned 2-D grid (elevation or edge layer) and its bilinear height lookup.
  *
- * Grid convention (identical to hexapod_perception/ElevationMap.msg): cell (i, j) covers
+ * Grid convention (identical to hexapod_msgs/ElevationMap.msg): cell (i, j) covers
  *   x in [origin.x + i*resolution, origin.x + (i+1)*resolution),  i = 0..rows-1   (row i along x)
  *   y in [origin.y + j*resolution, origin.y + (j+1)*resolution),  j = 0..cols-1   (column j along y)
  * values are row-major, value(i, j) = data[i*cols + j], and NaN means unknown.

@@ -7,9 +7,9 @@
 #include "hexapod_planner/ros/conversions.h"
 #include "hexapod_planner/ros/params.h"
 
-#include <hexapod_perception/ElevationMap.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/ElevationMap.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -27,7 +27,7 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
  private:
   /// The latest map and what the core built from it (immutable once published to the callbacks).
   struct MapState {
-    hexapod_perception::ElevationMap::ConstPtr msg;
+    hexapod_msgs::ElevationMap::ConstPtr msg;
     GridLayer elevation;
     std::unique_ptr<NdciCostmap> costmap;
   };
@@ -42,7 +42,7 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    plan_pub_ = nh.advertise<FootholdPlan>("foothold_plan", 10);
+    plan_pub_ = nh.advertise<hexapod_msgs::FootholdPlan>("foothold_plan", 10);
     costmap_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("planner/costmap", 1, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("planner/footholds", 1);
     map_sub_ = nh.subscribe("elevation_map", 1, &FootholdPlannerNodelet::onMap, this);
@@ -53,7 +53,7 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
                  params_.ndci.sigma_y_cells);
   }
 
-  void onMap(const hexapod_perception::ElevationMap::ConstPtr& msg) {
+  void onMap(const hexapod_msgs::ElevationMap::ConstPtr& msg) {
     auto state = std::make_shared<MapState>();
     try {
       state->msg = msg;
@@ -75,10 +75,10 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
     return map_;
   }
 
-  void onRequest(const FootholdRequest::ConstPtr& request) {
+  void onRequest(const hexapod_msgs::FootholdRequest::ConstPtr& request) {
     const std::string solver = toString(params_.optimizer.solver);
     const std::shared_ptr<const MapState> map = latestMap();
-    FootholdPlan plan;
+    hexapod_msgs::FootholdPlan plan;
     if (!request->legs.empty() && request->legs.size() != request->preplanned.size()) {
       plan = ros_layer::fallbackPlan(*request, FootholdStatus::kSolverFailed, "legs and preplanned differ in size", solver);
     } else if (!map) {
@@ -103,7 +103,7 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
         plan = ros_layer::planFromResult(*request, result);
       }
     }
-    if (plan.status != FootholdPlan::STATUS_OK && plan.status != FootholdPlan::STATUS_MAX_ITERATIONS) {
+    if (plan.status != hexapod_msgs::FootholdPlan::STATUS_OK && plan.status != hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS) {
       NODELET_WARN_THROTTLE(2.0, "step %u: %s (preplanned footholds used)", plan.step_id, plan.status_text.c_str());
     }
     plan_pub_.publish(plan);
@@ -134,7 +134,7 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
   }
 
   /// Preplanned (orange) and optimised (green, red if still on an edge) footholds with connecting lines.
-  void publishMarkers(const FootholdPlan& plan, const MapState* map) {
+  void publishMarkers(const hexapod_msgs::FootholdPlan& plan, const MapState* map) {
     visualization_msgs::MarkerArray array;
     auto make = [&](int id, const char* ns, int type, double r, double g, double b) {
       visualization_msgs::Marker m;

@@ -6,7 +6,7 @@
 namespace hexapod_planner {
 namespace ros_layer {
 
-GridGeometry geometryFromMsg(const hexapod_perception::ElevationMap& map) {
+GridGeometry geometryFromMsg(const hexapod_msgs::ElevationMap& map) {
   GridGeometry g;
   g.resolution = map.resolution;
   g.origin = {map.origin.x, map.origin.y};
@@ -16,7 +16,7 @@ GridGeometry geometryFromMsg(const hexapod_perception::ElevationMap& map) {
   return g;
 }
 
-GridLayer layerFromMsg(const hexapod_perception::ElevationMap& map, const std::vector<float>& layer,
+GridLayer layerFromMsg(const hexapod_msgs::ElevationMap& map, const std::vector<float>& layer,
                        const char* layer_name) {
   const GridGeometry g = geometryFromMsg(map);
   if (layer.size() != static_cast<std::size_t>(g.rows) * g.cols) {
@@ -28,7 +28,7 @@ GridLayer layerFromMsg(const hexapod_perception::ElevationMap& map, const std::v
   return GridLayer(g, layer);
 }
 
-std::vector<Eigen::Vector3d> preplannedFromMsg(const FootholdRequest& request) {
+std::vector<Eigen::Vector3d> preplannedFromMsg(const hexapod_msgs::FootholdRequest& request) {
   std::vector<Eigen::Vector3d> feet;
   feet.reserve(request.preplanned.size());
   for (const geometry_msgs::Point& p : request.preplanned) feet.emplace_back(p.x, p.y, p.z);
@@ -36,8 +36,8 @@ std::vector<Eigen::Vector3d> preplannedFromMsg(const FootholdRequest& request) {
 }
 
 namespace {
-FootholdPlan echo(const FootholdRequest& request) {
-  FootholdPlan plan;
+hexapod_msgs::FootholdPlan echo(const hexapod_msgs::FootholdRequest& request) {
+  hexapod_msgs::FootholdPlan plan;
   plan.header.stamp = request.header.stamp;
   plan.header.frame_id = request.header.frame_id.empty() ? "odom" : request.header.frame_id;
   plan.step_id = request.step_id;
@@ -48,8 +48,8 @@ FootholdPlan echo(const FootholdRequest& request) {
 }
 }  // namespace
 
-FootholdPlan planFromResult(const FootholdRequest& request, const FootholdResult& result) {
-  FootholdPlan plan = echo(request);
+hexapod_msgs::FootholdPlan planFromResult(const hexapod_msgs::FootholdRequest& request, const FootholdResult& result) {
+  hexapod_msgs::FootholdPlan plan = echo(request);
   plan.footholds.resize(result.footholds.size());
   for (std::size_t i = 0; i < result.footholds.size(); ++i) {
     plan.footholds[i].x = result.footholds[i].x();
@@ -66,9 +66,9 @@ FootholdPlan planFromResult(const FootholdRequest& request, const FootholdResult
   return plan;
 }
 
-FootholdPlan fallbackPlan(const FootholdRequest& request, FootholdStatus status, const std::string& text,
+hexapod_msgs::FootholdPlan fallbackPlan(const hexapod_msgs::FootholdRequest& request, FootholdStatus status, const std::string& text,
                           const std::string& solver) {
-  FootholdPlan plan = echo(request);
+  hexapod_msgs::FootholdPlan plan = echo(request);
   plan.footholds = request.preplanned;
   plan.status = static_cast<std::uint8_t>(status);
   plan.status_text = text;

@@ -9,6 +9,7 @@
 //   loop { sim.setCommand(cmd); sim.step(); const SimState& s = sim.state(); }
 #pragma once
 
+#include <hexapod_description/robot_types.h>
 #include <hexapod_sim/terrain.h>
 
 #include <Eigen/Core>
@@ -70,26 +71,10 @@ struct SimConfig {
   double contact_distance = 0.002;  ///< a foot counts as in contact at Bullet distance <= this [m]
 };
 
-/// One actuator command per joint, in the simulator's joint order (jointNames()); paper Eq. 23:
-/// tau = effort + kp (position - q) + kd (velocity - qd), clamped to the URDF effort limit.
-struct JointCommandData {
-  Eigen::VectorXd position;  ///< q*  [rad]
-  Eigen::VectorXd velocity;  ///< qd* [rad/s]
-  Eigen::VectorXd effort;    ///< tau_ff [N m]
-  Eigen::VectorXd kp;        ///< [N m/rad]
-  Eigen::VectorXd kd;        ///< [N m s/rad]
-  /// A command of n joints holding `q` with gains kp, kd (zero velocity and feed-forward).
-  static JointCommandData hold(const Eigen::VectorXd& q, double kp, double kd);
-};
-
-/// Contact state of one foot (sum over its contact points with the terrain).
-struct FootContactState {
-  bool in_contact = false;
-  double normal_force = 0.0;                          ///< [N] (0 without contact)
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< contact point in odom [m] (force-weighted)
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, terrain -> foot
-  double slip_speed = 0.0;                            ///< tangential foot-point speed [m/s]
-};
+/// One actuator command per joint, in the simulator's joint order (jointNames()); paper Eq. 23.
+using hexapod_description::JointCommandData;
+/// Contact state of one foot (sum over its contact points with the terrain; point force-weighted).
+using hexapod_description::FootContactState;
 
 /// Ideal IMU at the base_link origin, axes of base_link.
 struct ImuState {

@@ -3,6 +3,8 @@
 // expanded into boxes at load time with a seeded RNG, so a file always yields the same world.
 #pragma once
 
+#include "hexapod_description/grid.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -59,25 +61,11 @@ Terrain parseTerrainYaml(const std::string& yaml_text, const std::string& source
 /// A flat ground plane at height z.
 Terrain flatTerrain(double z = 0.0);
 
-/// True height of a terrain, sampled on an axis-aligned grid. Same layout as
-/// hexapod_perception/ElevationMap: cell (i, j) covers x in [origin.x + i r, origin.x + (i+1) r),
-/// y in [origin.y + j r, ...); value(i, j) = height[i * cols + j] is the terrain height at the
-/// cell centre (the highest surface hit by a vertical ray from above); NaN where nothing is hit.
-struct HeightGrid {
-  double resolution = 0.02;                        ///< [m]
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< lower corner (min x, min y) [m]
-  int rows = 0;                                    ///< cells along x
-  int cols = 0;                                    ///< cells along y
-  std::vector<float> height;                       ///< [m], row-major
-
-  float at(int i, int j) const { return height[static_cast<size_t>(i) * cols + j]; }
-  Eigen::Vector2d cellCenter(int i, int j) const {
-    return origin + resolution * Eigen::Vector2d(i + 0.5, j + 0.5);
-  }
-};
-
-/// Exports the true height grid over [x_min, x_max) x [y_min, y_max) with cell size `resolution` [m].
-HeightGrid exportHeightGrid(const Terrain& terrain, double resolution, double x_min, double x_max, double y_min,
+/// Exports the true height of a terrain over [x_min, x_max) x [y_min, y_max) with cell size `resolution` [m],
+/// on the stack's grid (hexapod_description/grid.h, the layout of hexapod_msgs/ElevationMap): value(i, j) is
+/// the terrain height at the centre of cell (i, j) (the highest surface hit by a vertical ray from above);
+/// NaN where nothing is hit.
+hexapod_description::GridLayer exportHeightGrid(const Terrain& terrain, double resolution, double x_min, double x_max, double y_min,
                             double y_max);
 
 /// Height of the highest surface at (x, y) [m] (exact, analytic ray from above); NaN if none.

@@ -7,13 +7,13 @@
 // travel as shared pointers between the two threads: one thread wake-up per direction and no serialisation,
 // the way gazebo_ros_control runs controllers inside the simulator's process. Standalone (`nodelet
 // standalone`, or the bullet_sim executable) it is an ordinary node.
-#include <hexapod_description/FootContactArray.h>
-#include <hexapod_description/JointCommand.h>
-#include <hexapod_description/LowState.h>
+#include <hexapod_msgs/FootContactArray.h>
+#include <hexapod_msgs/JointCommand.h>
+#include <hexapod_msgs/LowState.h>
 #include <hexapod_description/robot_description.h>
 #include <hexapod_description/ros/geometry_conversions.h>
-#include <hexapod_sim/LoadTerrain.h>
-#include <hexapod_sim/ResetRobot.h>
+#include <hexapod_msgs/LoadTerrain.h>
+#include <hexapod_msgs/ResetRobot.h>
 #include <hexapod_sim/depth_camera.h>
 #include <hexapod_sim/ros/params.h>
 #include <hexapod_sim/simulator.h>
@@ -98,9 +98,9 @@ class BulletSimNodelet : public nodelet::Nodelet {
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1000);
-    low_state_pub_ = nh_.advertise<hexapod_description::LowState>("/low_state", 1000);
+    low_state_pub_ = nh_.advertise<hexapod_msgs::LowState>("/low_state", 1000);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 1000);
-    contact_pub_ = nh_.advertise<hexapod_description::FootContactArray>("/foot_contacts", 1000);
+    contact_pub_ = nh_.advertise<hexapod_msgs::FootContactArray>("/foot_contacts", 1000);
     imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/imu/data", 1000);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/ground_truth/odom", 500);
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/points", 2);
@@ -170,7 +170,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     return 0;
   }
 
-  void onCommand(const hexapod_description::JointCommand::ConstPtr& msg) {
+  void onCommand(const hexapod_msgs::JointCommand::ConstPtr& msg) {
     const int n = sim_->numJoints();
     JointCommandData c = sim_->currentCommand();
     std::string why;
@@ -210,7 +210,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     answered_tick_ = std::max<uint64_t>(answered_tick_, msg->tick);
   }
 
-  bool onReset(ResetRobot::Request& req, ResetRobot::Response& res) {
+  bool onReset(hexapod_msgs::ResetRobot::Request& req, hexapod_msgs::ResetRobot::Response& res) {
     try {
       const auto& o = req.pose.orientation;
       const double qn = std::sqrt(o.x * o.x + o.y * o.y + o.z * o.z + o.w * o.w);
@@ -233,7 +233,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  bool onLoadTerrain(LoadTerrain::Request& req, LoadTerrain::Response& res) {
+  bool onLoadTerrain(hexapod_msgs::LoadTerrain::Request& req, hexapod_msgs::LoadTerrain::Response& res) {
     try {
       sim_->loadTerrain(loadTerrainFile(req.path));
       publishMarkers();
@@ -282,8 +282,8 @@ class BulletSimNodelet : public nodelet::Nodelet {
     }
 
     // Published as shared pointers: nodelets in this manager get them without a copy or serialisation.
-    const auto low_ptr = boost::make_shared<hexapod_description::LowState>();
-    hexapod_description::LowState& low = *low_ptr;
+    const auto low_ptr = boost::make_shared<hexapod_msgs::LowState>();
+    hexapod_msgs::LowState& low = *low_ptr;
     low.header.stamp = stamp;
     low.header.frame_id = params_.odom_frame;
     low.tick = s.tick;
@@ -312,7 +312,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     }
 
     for (size_t f = 0; f < s.feet.size(); ++f) {
-      hexapod_description::FootContact c;
+      hexapod_msgs::FootContact c;
       c.foot = sim_->footLinks()[f];
       c.in_contact = s.feet[f].in_contact;
       c.normal_force = s.feet[f].normal_force;
@@ -334,7 +334,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
 
     if (s.tick % joint_states_every_ == 0) joint_pub_.publish(boost::make_shared<sensor_msgs::JointState>(js));
     if (contact_pub_.getNumSubscribers() > 0) {
-      const auto fc = boost::make_shared<hexapod_description::FootContactArray>();
+      const auto fc = boost::make_shared<hexapod_msgs::FootContactArray>();
       fc->header = low.header;
       fc->tick = low.tick;
       fc->contacts = low.contacts;

@@ -22,7 +22,7 @@ struct NodeParams {
   Controller::Config controller;
   double stale_timeout = 0.1;
   double low_state_timeout = 0.5;
-  /// "low_state": one hexapod_description/LowState per tick; "sensor_topics": /joint_states + /imu/data +
+  /// "low_state": one hexapod_msgs/LowState per tick; "sensor_topics": /joint_states + /imu/data +
   /// /foot_contacts of one stamp (a driver that publishes the standard topics at the control rate).
   std::string input = "low_state";
   int odom_period_ticks = 5;

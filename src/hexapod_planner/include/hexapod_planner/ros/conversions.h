@@ -7,9 +7,9 @@
 #include "hexapod_planner/foothold_optimizer.h"
 #include "hexapod_planner/grid_layer.h"
 
-#include <hexapod_perception/ElevationMap.h>
-#include <hexapod_planner/FootholdPlan.h>
-#include <hexapod_planner/FootholdRequest.h>
+#include <hexapod_msgs/ElevationMap.h>
+#include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/FootholdRequest.h>
 
 #include <string>
 #include <vector>
@@ -17,28 +17,28 @@
 namespace hexapod_planner {
 namespace ros_layer {
 
-static_assert(static_cast<int>(FootholdStatus::kOk) == FootholdPlan::STATUS_OK, "status codes differ from the .msg");
-static_assert(static_cast<int>(FootholdStatus::kMaxIterations) == FootholdPlan::STATUS_MAX_ITERATIONS, "status codes");
-static_assert(static_cast<int>(FootholdStatus::kNoMap) == FootholdPlan::STATUS_NO_MAP, "status codes");
-static_assert(static_cast<int>(FootholdStatus::kSolverFailed) == FootholdPlan::STATUS_SOLVER_FAILED, "status codes");
-static_assert(static_cast<int>(FootholdStatus::kOutOfMap) == FootholdPlan::STATUS_OUT_OF_MAP, "status codes");
+static_assert(static_cast<int>(FootholdStatus::kOk) == hexapod_msgs::FootholdPlan::STATUS_OK, "status codes differ from the .msg");
+static_assert(static_cast<int>(FootholdStatus::kMaxIterations) == hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS, "status codes");
+static_assert(static_cast<int>(FootholdStatus::kNoMap) == hexapod_msgs::FootholdPlan::STATUS_NO_MAP, "status codes");
+static_assert(static_cast<int>(FootholdStatus::kSolverFailed) == hexapod_msgs::FootholdPlan::STATUS_SOLVER_FAILED, "status codes");
+static_assert(static_cast<int>(FootholdStatus::kOutOfMap) == hexapod_msgs::FootholdPlan::STATUS_OUT_OF_MAP, "status codes");
 
 /// Geometry of an ElevationMap; throws std::invalid_argument if it is not a valid grid.
-GridGeometry geometryFromMsg(const hexapod_perception::ElevationMap& map);
+GridGeometry geometryFromMsg(const hexapod_msgs::ElevationMap& map);
 
 /// One layer of @p map ("elevation" or "edge") as a GridLayer (copied, row-major as in the .msg).
 /// Throws std::invalid_argument if the layer's size is not rows * cols.
-GridLayer layerFromMsg(const hexapod_perception::ElevationMap& map, const std::vector<float>& layer,
+GridLayer layerFromMsg(const hexapod_msgs::ElevationMap& map, const std::vector<float>& layer,
                        const char* layer_name);
 
 /// The request's preplanned footholds p_pre,i.
-std::vector<Eigen::Vector3d> preplannedFromMsg(const FootholdRequest& request);
+std::vector<Eigen::Vector3d> preplannedFromMsg(const hexapod_msgs::FootholdRequest& request);
 
 /// A plan echoing @p request (step id, group, legs, preplanned) with @p result's footholds and status.
-FootholdPlan planFromResult(const FootholdRequest& request, const FootholdResult& result);
+hexapod_msgs::FootholdPlan planFromResult(const hexapod_msgs::FootholdRequest& request, const FootholdResult& result);
 
 /// A plan that keeps the preplanned footholds with @p status and @p text (no map, invalid request...).
-FootholdPlan fallbackPlan(const FootholdRequest& request, FootholdStatus status, const std::string& text,
+hexapod_msgs::FootholdPlan fallbackPlan(const hexapod_msgs::FootholdRequest& request, FootholdStatus status, const std::string& text,
                           const std::string& solver);
 
 }  // namespace ros_layer
