@@ -6,7 +6,11 @@ and the system libraries with a known include prefix (Eigen, PCL, OctoMap, yaml-
 A source under test/ may satisfy an include with a <test_depend>; every other source needs <depend>,
 <build_depend> or <build_export_depend>. One JUnit test case per package (for colcon test-result):
 
-  check_package_deps.py SRC_DIR [--xunit FILE]
+  check_package_deps.py SRC_DIR [--xunit FILE] [--doc docs/architecture.md]
+  check_package_deps.py SRC_DIR --graph     # prints the graph of the workspace's package.xml dependencies
+
+With --doc it also checks that the graph between the doc's `<!-- package-graph -->` and
+`<!-- /package-graph -->` markers is the one the package.xml files give (one more test case).
 """
 import argparse
 import os
@@ -86,6 +90,34 @@ def declared(package_xml):
     return deps, tests
 
 
+def package_graph(pkgs):
+    """Lines 'pkg → dep, dep' of each workspace package's build/run dependencies on other workspace
+    packages (test dependencies left out), the packages in dependency order."""
+    deps = {}
+    for name, path in pkgs.items():
+        d, _ = declared(os.path.join(path, "package.xml"))
+        deps[name] = sorted(x for x in d if x in pkgs and x != name)
+    order, seen = [], set()
+
+    def visit(n):
+        if n in seen:
+            return
+        seen.add(n)
+        for d in deps[n]:
+            visit(d)
+        order.append(n)
+
+    for n in sorted(pkgs):
+        visit(n)
+    return [f"{n} → {', '.join(deps[n]) if deps[n] else '(none)'}" for n in order]
+
+
+def doc_graph(doc):
+    text = open(doc).read()
+    m = re.search(r"<!-- package-graph -->\s*```[a-z]*\n(.*?)```\s*<!-- /package-graph -->", text, re.S)
+    return None if m is None else [l.strip() for l in m.group(1).strip().splitlines()]
+
+
 def provider(include, known):
     top = include.split("/", 1)[0]
     if top in ALIASES:
@@ -122,10 +154,23 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("src")
     ap.add_argument("--xunit")
+    ap.add_argument("--doc")
+    ap.add_argument("--graph", action="store_true")
     args = ap.parse_args()
     pkgs = workspace_packages(args.src)
+    if args.graph:
+        print("\n".join(package_graph(pkgs)))
+        return 0
     known = installed_ros_packages() | set(pkgs)
     results = {name: check_package(name, path, known) for name, path in sorted(pkgs.items())}
+    if args.doc:
+        want, have = package_graph(pkgs), doc_graph(args.doc)
+        if have is None:
+            results["architecture_graph"] = [f"{args.doc}: no package-graph block"]
+        else:
+            results["architecture_graph"] = [
+                f"{args.doc}: the package graph differs from package.xml; it should read:\n" + "\n".join(want)
+            ] if have != want else []
     failures = sum(1 for p in results.values() if p)
     for name, problems in results.items():
         print(f"{name}: {'OK' if not problems else f'{len(problems)} undeclared'}")
