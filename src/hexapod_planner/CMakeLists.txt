@@ -9,24 +9,25 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib)
+  hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs diagnostic_updater tf2_eigen
+  roscpp nodelet pluginlib)
 find_package(Eigen3 REQUIRED)
 find_package(NLopt REQUIRED)  # Debian libnlopt-cxx-dev: imported target NLopt::nlopt_cxx
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs roscpp nodelet pluginlib
+  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs diagnostic_updater
+    tf2_eigen roscpp nodelet pluginlib
   DEPENDS EIGEN3)
 
-# ---------------------------------------------------------------- ROS-free core (Eigen + NLopt only)
+# ---------------------------------------------------------------- ROS-free core (Eigen, NLopt, hexapod_description's grid)
 add_library(${PROJECT_NAME}_core
-  src/grid_layer.cpp
   src/ndci_costmap.cpp
   src/foothold_optimizer.cpp
   src/solvers.cpp
   src/synthetic_terrain.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${hexapod_description_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # libnlopt-cxx-dev ships two CMake packages named NLopt (targets NLopt::nlopt and NLopt::nlopt_cxx);
 # both libraries export the C API used here (nlopt.h), so link whichever was found.
 if(TARGET NLopt::nlopt_cxx)
@@ -42,7 +43,10 @@ target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBR
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 # ---------------------------------------------------------------- benchmark
+# The bench compares the production solvers with NLopt's other algorithms (bench/compared_solvers.h) and the
+# grid oracle of the tests (test/grid_oracle.h).
 add_executable(${PROJECT_NAME}_bench bench/planner_bench.cpp)
+target_include_directories(${PROJECT_NAME}_bench PRIVATE bench test)
 target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core)
 # Runs from install/lib/<pkg>/ without a sourced environment (make bench).
 set_target_properties(${PROJECT_NAME}_bench PROPERTIES
@@ -62,6 +66,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_ndci_costmap_test test/ndci_costmap_test.cpp)
   target_link_libraries(${PROJECT_NAME}_ndci_costmap_test ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_foothold_optimizer_test test/foothold_optimizer_test.cpp)
+  target_include_directories(${PROJECT_NAME}_foothold_optimizer_test PRIVATE bench test)
   target_link_libraries(${PROJECT_NAME}_foothold_optimizer_test ${PROJECT_NAME}_core gtest_main)
 
   catkin_add_gtest(${PROJECT_NAME}_conversions_test test/conversions_test.cpp)

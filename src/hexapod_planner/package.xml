@@ -2,7 +2,7 @@
 <package format="2">
   <name>hexapod_planner</name>
   <version>0.1.0</version>
-  <description>The NDCI costmap (paper Eq. 1-2) and the bounded foothold optimisation of one tripod step (Eq. 9-11), as a nodelet over a ROS-free core.</description>
+  <description>The foothold planner: turns the elevation map into the NDCI terrain costmap (paper Eq. 1-2) and answers each FootholdRequest with the bounded foothold optimisation of one tripod step (Eq. 9-11; NLopt LBFGS with a lattice seed by default, bounded Levenberg-Marquardt selectable). A ROS-free core library plus the FootholdPlannerNodelet (/elevation_map, /foothold_request -> /foothold_plan, rviz views, /diagnostics).</description>
   <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -13,6 +13,8 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>tf2_eigen</depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>

@@ -6,9 +6,10 @@
 // Map: 100 x 50 cells of 2 cm with the paper's irregular strips (0.2 m wide, 0.12 m high, Section 6);
 // edge layer = max |height difference| to the 8 neighbours. Problems: random tripods (nominal stance of
 // the launch convention, random body position, yaw +-0.3 rad, random group), every box inside the map.
-// Methods: each continuous solver purely local from h_pre (seed off) and "<solver>_seeded" with the
-// default seeding, the lattice search at 2 cm and 1 cm, "default" (FootholdOptimizerConfig{}) and "fast"
-// (the default with one seed candidate, INFO only).
+// Methods: each continuous solver of bench/compared_solvers.h (the production lbfgs and lm, NLopt's slsqp,
+// mma, ccsaq) purely local from h_pre (seed off) and "<solver>_seeded" with the default seeding, the grid
+// oracle of the tests (test/grid_oracle.h) at 2 cm and 1 cm, "default" (FootholdOptimizerConfig{}) and
+// "fast" (the default with one seed candidate, INFO only).
 // Usage: hexapod_planner_bench [problems=10000]. Exploration knobs (environment, not used by make bench):
 // BENCH_SIGMA (cells), BENCH_MAX_YAW (rad), BENCH_SEED (seed_step of the defaults / _seeded),
 // BENCH_CANDIDATES, BENCH_SEEDED_CANDIDATES, BENCH_MARGIN, BENCH_SEPARATION, BENCH_XTOL, BENCH_FTOL.
@@ -16,11 +17,18 @@
 #include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/synthetic_terrain.h"
 
+#include "compared_solvers.h"
+#include "grid_oracle.h"
+
+#include <hexapod_description/statistics.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,28 +41,12 @@ namespace {
 constexpr double kEdgeThreshold = 0.02;  // [m] J above this = "on an edge" (~ within 3 cm of a 0.12 m step)
 constexpr double kOptimalTolerance = 1e-6;
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  return v[k];
-}
-
-std::vector<Eigen::Vector3d> tripod(const Eigen::Vector2d& body, double yaw, int group) {
-  static const double legs[6][3] = {{0.22, -0.10, -M_PI / 4}, {0.00, -0.14, -M_PI / 2}, {-0.22, -0.10, -3 * M_PI / 4},
-                                    {-0.22, 0.10, 3 * M_PI / 4}, {0.00, 0.14, M_PI / 2}, {0.22, 0.10, M_PI / 4}};
-  std::vector<Eigen::Vector3d> feet;
-  for (int k = group; k < 6; k += 2) {
-    const Eigen::Vector2d l(legs[k][0] + 0.24 * std::cos(legs[k][2]), legs[k][1] + 0.24 * std::sin(legs[k][2]));
-    feet.emplace_back(body.x() + std::cos(yaw) * l.x() - std::sin(yaw) * l.y(),
-                      body.y() + std::sin(yaw) * l.x() + std::cos(yaw) * l.y(), 0.0);
-  }
-  return feet;
-}
+using hexapod_description::percentile;
 
 struct Method {
   std::string name;
   FootholdOptimizerConfig config;
+  std::function<std::unique_ptr<FootholdSolver>()> make;  ///< the backend; empty: config.solver
   std::vector<double> time_us, cost;
   std::vector<std::vector<Eigen::Vector3d>> footholds;
 };
@@ -111,48 +103,34 @@ int main(int argc, char** argv) {
     std::uniform_real_distribution<double> ux(0.0, g.rows * g.resolution), uy(0.0, g.cols * g.resolution);
     std::uniform_real_distribution<double> uyaw(-0.3, 0.3);
     const double m = defaults.max_adjustment;
-    while (static_cast<int>(requests.size()) < problems) {
-      auto feet = tripod({ux(rng), uy(rng)}, uyaw(rng), static_cast<int>(rng() % 2));
-      bool inside = true;
-      for (const auto& p : feet)
-        for (double dx : {-m, m})
-          for (double dy : {-m, m}) inside = inside && g.contains(p.head<2>() + Eigen::Vector2d(dx, dy));
-      if (inside) requests.push_back(feet);
-    }
+    while (static_cast<int>(requests.size()) < problems) requests.push_back(randomTripod(g, rng, m));
   }
 
   std::vector<Method> methods;
-  for (SolverType t : allSolvers()) {
-    if (t == SolverType::kGrid) continue;
-    Method local{toString(t), defaults, {}, {}, {}};
-    local.config.solver = t;
+  for (const bench::ComparedSolver& solver : bench::comparedSolvers()) {
+    Method local{solver.name, defaults, solver.make, {}, {}, {}};
     local.config.seed_step = 0.0;  // purely local from h_pre
     methods.push_back(local);
-    Method seeded{toString(t) + "_seeded", defaults, {}, {}, {}};  // + the default lattice seed
-    seeded.config.solver = t;
+    Method seeded{solver.name + "_seeded", defaults, solver.make, {}, {}, {}};  // + the default lattice seed
     if (seeded.config.seed_step == 0.0) seeded.config.seed_step = 0.04;
     seeded.config.seed_candidates = defaults.seed_candidates;  // the default seeding, whatever the knobs
     if (std::getenv("BENCH_SEEDED_CANDIDATES")) seeded.config.seed_candidates = std::atoi(std::getenv("BENCH_SEEDED_CANDIDATES"));
     if (std::getenv("BENCH_SEED")) seeded.config.seed_step = std::atof(std::getenv("BENCH_SEED"));  // + lattice seed
     methods.push_back(seeded);
   }
-  Method grid_map{"grid.map_resolution", defaults, {}, {}, {}};
-  grid_map.config.solver = SolverType::kGrid;
-  grid_map.config.grid_step = g.resolution;
-  methods.push_back(grid_map);
-  Method grid_1cm{"grid.1cm", defaults, {}, {}, {}};
-  grid_1cm.config.solver = SolverType::kGrid;
-  grid_1cm.config.grid_step = 0.01;
-  methods.push_back(grid_1cm);
-  Method fast{"fast", defaults, {}, {}, {}};  // the default with a single seed candidate
+  for (const auto& [name, step] : {std::pair<const char*, double>{"grid.map_resolution", g.resolution}, {"grid.1cm", 0.01}})
+    methods.push_back({name, defaults, [step = step] { return std::make_unique<test::GridOracle>(step); }, {}, {}, {}});
+  Method fast{"fast", defaults, {}, {}, {}, {}};  // the default with a single seed candidate
   fast.config.seed_candidates = 1;
   methods.push_back(fast);
-  Method def{"default", defaults, {}, {}, {}};
+  Method def{"default", defaults, {}, {}, {}, {}};
   methods.push_back(def);
 
   int failures = 0;
   for (Method& method : methods) {
-    FootholdOptimizer opt(method.config);
+    const auto optimizer = method.make ? std::make_unique<FootholdOptimizer>(method.config, method.make())
+                                       : std::make_unique<FootholdOptimizer>(method.config);
+    FootholdOptimizer& opt = *optimizer;
     for (int k = 0; k < 200; ++k) opt.solve(costmap, &elevation, requests[k]);  // warm-up
     for (const auto& feet : requests) {
       const auto t0 = Clock::now();

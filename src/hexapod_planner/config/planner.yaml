@@ -12,7 +12,7 @@ alpha: 1.0                # weight of sum_i J(h_i) [-] (0, 1e3]
 beta: 5.0                 # weight of D: stay near the preplanned footholds [1/m] (0, 1e4]
 gamma: 2.0                # weight of Q: adjust the group in the same direction [1/m] [0, 1e4]
 max_adjustment: 0.06      # Delta h_lim per axis [m] (0, 0.5]; a request's max_adjustment > 0 overrides it
-solver: lbfgs             # lbfgs | slsqp | mma | ccsaq | lm | grid
+solver: lbfgs             # lbfgs (default: NLopt LBFGS + lattice seed) | lm (bounded Levenberg-Marquardt + lattice seed)
 seed_step: 0.04           # lattice seed for the continuous solvers [m]: < 0 map resolution, 0 off
 seed_candidates: 3        # polish from the k best lattice sums [1, 50]; 1 = only if the lattice beats the local optimum
 seed_separation: 1.5      # skip candidates within this many lattice steps of the local optimum [0, 10]
@@ -21,7 +21,6 @@ max_iterations: 200       # objective evaluations (NLopt) or iterations (LM) [1,
 max_time: 0.005           # [s] per solve (0, 10]; on the limit the best point found is used
 x_tolerance: 1.0e-5      # [m] step tolerance of the solvers (0, 1e-2]
 f_tolerance: 1.0e-10     # [m] objective-change tolerance [0, 1e-2]
-grid_step: 0.0            # lattice step of the "grid" solver [m]; <= 0: map resolution
 
 # ROS layer
 map_timeout: 1.0          # [s] a map older than this (request stamp - map stamp) -> STATUS_NO_MAP (0, 3600]

@@ -1,37 +1,29 @@
 #include "hexapod_planner/foothold_optimizer.h"
 
+#include "hexapod_planner/lattice_search.h"
 #include "solvers.h"
+
+#include <hexapod_description/validation.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace hexapod_planner {
 namespace {
 
-void failRange(const char* name, double value, const char* range) {
-  std::ostringstream s;
-  s << "FootholdOptimizerConfig: " << name << " = " << value << " is outside the allowed range " << range;
-  throw std::invalid_argument(s.str());
-}
-
 struct SolverName {
   SolverType type;
   const char* name;
 };
-constexpr SolverName kSolverNames[] = {
-    {SolverType::kLbfgs, "lbfgs"}, {SolverType::kSlsqp, "slsqp"}, {SolverType::kMma, "mma"},
-    {SolverType::kCcsaq, "ccsaq"}, {SolverType::kLm, "lm"},       {SolverType::kGrid, "grid"},
-};
+constexpr SolverName kSolverNames[] = {{SolverType::kLbfgs, "lbfgs"}, {SolverType::kLm, "lm"}};
 
 }  // namespace
 
 const std::vector<SolverType>& allSolvers() {
-  static const std::vector<SolverType> all = {SolverType::kLbfgs, SolverType::kSlsqp, SolverType::kMma,
-                                              SolverType::kCcsaq, SolverType::kLm,    SolverType::kGrid};
+  static const std::vector<SolverType> all = {SolverType::kLbfgs, SolverType::kLm};
   return all;
 }
 
@@ -43,34 +35,36 @@ std::string toString(SolverType type) {
 }
 
 SolverType solverFromString(const std::string& name) {
-  std::string allowed;
+  std::vector<std::string> names;
   for (const SolverName& s : kSolverNames) {
     if (name == s.name) return s.type;
-    allowed += allowed.empty() ? s.name : std::string(", ") + s.name;
+    names.emplace_back(s.name);
   }
-  throw std::invalid_argument("solver = '" + name + "' is not one of {" + allowed + "}");
+  hexapod_description::validation::requireOneOf("solver", name, names);  // throws: name is none of them
+  return SolverType::kLbfgs;
 }
 
-void FootholdOptimizerConfig::validate() const {
-  if (!(alpha > 0.0 && alpha <= 1e3)) failRange("alpha", alpha, "(0, 1e3]");
-  if (!(beta > 0.0 && beta <= 1e4)) failRange("beta", beta, "(0, 1e4] 1/m");
-  if (!(gamma >= 0.0 && gamma <= 1e4)) failRange("gamma", gamma, "[0, 1e4] 1/m");
-  if (!(max_adjustment > 0.0 && max_adjustment <= 0.5)) failRange("max_adjustment", max_adjustment, "(0, 0.5] m");
-  if (!(max_iterations >= 1 && max_iterations <= 100000)) failRange("max_iterations", max_iterations, "[1, 100000]");
-  if (!(max_time > 0.0 && max_time <= 10.0)) failRange("max_time", max_time, "(0, 10] s");
-  if (!(x_tolerance > 0.0 && x_tolerance <= 1e-2)) failRange("x_tolerance", x_tolerance, "(0, 1e-2] m");
-  if (!(f_tolerance >= 0.0 && f_tolerance <= 1e-2)) failRange("f_tolerance", f_tolerance, "[0, 1e-2] m");
-  if (!(gradient_tolerance >= 0.0 && gradient_tolerance <= 1e-2))
-    failRange("gradient_tolerance", gradient_tolerance, "[0, 1e-2]");
-  if (!(std::isfinite(grid_step) && grid_step <= 0.1)) failRange("grid_step", grid_step, "(-inf, 0.1] m (<= 0: map resolution)");
-  if (!(lm_residual_offset > 0.0 && lm_residual_offset <= 1.0))
-    failRange("lm_residual_offset", lm_residual_offset, "(0, 1] m");
-  if (!(seed_margin >= 0.0 && seed_margin <= 10.0)) failRange("seed_margin", seed_margin, "[0, 10] m");
-  if (!(seed_separation >= 0.0 && seed_separation <= 10.0)) failRange("seed_separation", seed_separation, "[0, 10] lattice steps");
-  if (!(seed_candidates >= 1 && seed_candidates <= 50)) failRange("seed_candidates", seed_candidates, "[1, 50]");
-  if (!(lbfgs_memory >= 1 && lbfgs_memory <= 100)) failRange("lbfgs_memory", lbfgs_memory, "[1, 100]");
-  if (!(std::isfinite(seed_step) && seed_step <= 0.1)) failRange("seed_step", seed_step, "(-inf, 0.1] m (0: off, < 0: map resolution)");
-  if (toString(solver) == "unknown") failRange("solver", static_cast<int>(solver), "a SolverType");
+void FootholdOptimizerConfig::validate(const std::string& prefix) const {
+  namespace v = hexapod_description::validation;
+  v::requireRangeOpenLow(prefix + "alpha", alpha, 0.0, 1e3);
+  v::requireRangeOpenLow(prefix + "beta", beta, 0.0, 1e4, "1/m");
+  v::requireRange(prefix + "gamma", gamma, 0.0, 1e4, "1/m");
+  v::requireRangeOpenLow(prefix + "max_adjustment", max_adjustment, 0.0, 0.5, "m");
+  v::requireRange(prefix + "max_iterations", max_iterations, 1, 100000);
+  v::requireRangeOpenLow(prefix + "max_time", max_time, 0.0, 10.0, "s");
+  v::requireRangeOpenLow(prefix + "x_tolerance", x_tolerance, 0.0, 1e-2, "m");
+  v::requireRange(prefix + "f_tolerance", f_tolerance, 0.0, 1e-2, "m");
+  v::requireRange(prefix + "gradient_tolerance", gradient_tolerance, 0.0, 1e-2);
+  v::requireRangeOpenLow(prefix + "lm_residual_offset", lm_residual_offset, 0.0, 1.0, "m");
+  v::requireRange(prefix + "seed_margin", seed_margin, 0.0, 10.0, "m");
+  v::requireRange(prefix + "seed_separation", seed_separation, 0.0, 10.0, "lattice steps");
+  v::requireRange(prefix + "seed_candidates", seed_candidates, 1, 50);
+  v::requireRange(prefix + "lbfgs_memory", lbfgs_memory, 1, 100);
+  if (!(std::isfinite(seed_step) && seed_step <= 0.1))
+    throw hexapod_description::ParameterError(prefix + "seed_step", v::toText(seed_step),
+                                              "(-inf, 0.1] m (0: off, < 0: map resolution)");
+  if (toString(solver) == "unknown")
+    throw hexapod_description::ParameterError(prefix + "solver", v::toText(static_cast<int>(solver)), "a SolverType");
 }
 
 Eigen::MatrixXd weightMatrix(int feet, double beta, double gamma) {
@@ -135,21 +129,25 @@ double FootholdProblem::value(const double* h, double* gradient) const {
 std::unique_ptr<FootholdSolver> makeSolver(SolverType type) {
   switch (type) {
     case SolverType::kLbfgs: return std::make_unique<detail::NloptSolver>(NLOPT_LD_LBFGS);
-    case SolverType::kSlsqp: return std::make_unique<detail::NloptSolver>(NLOPT_LD_SLSQP);
-    case SolverType::kMma: return std::make_unique<detail::NloptSolver>(NLOPT_LD_MMA);
-    case SolverType::kCcsaq: return std::make_unique<detail::NloptSolver>(NLOPT_LD_CCSAQ);
     case SolverType::kLm: return std::make_unique<detail::LmSolver>();
-    case SolverType::kGrid: return std::make_unique<detail::GridSolver>();
   }
   throw std::invalid_argument("makeSolver: unknown SolverType");
 }
 
+std::unique_ptr<FootholdSolver> makeNloptSolver(const std::string& algorithm) {
+  const nlopt_algorithm a = nlopt_algorithm_from_string(algorithm.c_str());
+  if (static_cast<int>(a) < 0) throw std::invalid_argument("makeNloptSolver: unknown NLopt algorithm '" + algorithm + "'");
+  return std::make_unique<detail::NloptSolver>(a);
+}
+
 FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerConfig& config)
-    : config_(config), seed_config_(config), solver_((config.validate(), makeSolver(config.solver))) {
-  if (config_.solver != SolverType::kGrid && config_.seed_step != 0.0) {
-    seed_solver_ = std::make_unique<detail::GridSolver>();
-    seed_config_.grid_step = config_.seed_step;  // < 0: the grid solver uses the map resolution
-  }
+    : FootholdOptimizer(config, (config.validate(), makeSolver(config.solver))) {}
+
+FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerConfig& config, std::unique_ptr<FootholdSolver> solver)
+    : config_(config), solver_(std::move(solver)) {
+  config_.validate();
+  if (!solver_) throw std::invalid_argument("FootholdOptimizer: null solver");
+  if (!solver_->searchesWholeBox() && config_.seed_step != 0.0) seed_solver_ = std::make_unique<LatticeSearch>();
 }
 
 FootholdOptimizer::~FootholdOptimizer() = default;
@@ -195,23 +193,22 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
   // At h_pre the quadratic term is zero, so f0 = alpha * sum_i J(h_pre,i).
   const bool zero_cost = f0 <= 0.0;
   const bool stationary = grad.lpNorm<Eigen::Infinity>() <= config_.gradient_tolerance;
-  if (config_.solver != SolverType::kGrid && (zero_cost || (stationary && !seed_solver_))) {
+  const bool global = solver_->searchesWholeBox();
+  if (!global && (zero_cost || (stationary && !seed_solver_))) {
     // J >= 0 and the quadratic >= 0: with J(h_pre) = 0 the start is the global optimum. A stationary
     // start (h_pre is interior, so the projected gradient is the gradient) gives a local solver nothing.
     outcome = {FootholdStatus::kOk, "start already stationary", 0};
   } else {
     try {
-      if (!stationary || config_.solver == SolverType::kGrid) outcome = solver_->solve(problem, config_, h);
+      if (!stationary || global) outcome = solver_->solve(problem, config_, h);
       else outcome = {FootholdStatus::kOk, "start already stationary", 0};
       if (seed_solver_ && (outcome.status == FootholdStatus::kOk || outcome.status == FootholdStatus::kMaxIterations)) {
         const double f_local = problem.value(h);
         const Eigen::VectorXd h_local = h;
         Eigen::VectorXd seed = h_pre;
         // The lattice never gets coarser than the box: at least {-lim, 0, +lim} per axis.
-        const double step = seed_config_.grid_step > 0.0 ? seed_config_.grid_step : costmap.geometry().resolution;
-        FootholdOptimizerConfig seed_config = seed_config_;
-        seed_config.grid_step = std::min(step, lim);
-        const SolverOutcome seeded = seed_solver_->solve(problem, seed_config, seed);
+        const double seed_step = std::min(config_.seed_step > 0.0 ? config_.seed_step : costmap.geometry().resolution, lim);
+        const SolverOutcome seeded = seed_solver_->solve(problem, seed_step, seed);
         outcome.iterations += seeded.iterations;
         if (seeded.status == FootholdStatus::kOk) {
           // One candidate: polish from the lattice optimum only if it beats the local optimum (another
@@ -229,7 +226,7 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
             if (config_.seed_candidates > 1 && f_start > f_best + config_.seed_margin) continue;
             // A candidate close to the local optimum and not better than it most likely lies in its basin.
             if (config_.seed_candidates > 1 && f_start >= f_best &&
-                (start - h_local).lpNorm<Eigen::Infinity>() < config_.seed_separation * seed_config.grid_step)
+                (start - h_local).lpNorm<Eigen::Infinity>() < config_.seed_separation * seed_step)
               continue;
             // max_time bounds the whole solve: each polish gets what is left.
             FootholdOptimizerConfig polish_config = config_;
@@ -277,7 +274,7 @@ FootholdResult FootholdOptimizer::solve(const NdciCostmap& costmap, const GridLa
   result.cost_after = f1;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d hi = h.segment<2>(2 * i);
-    const double z = elevation ? interpolateHeight(*elevation, hi) : std::numeric_limits<double>::quiet_NaN();
+    const double z = elevation ? elevation->interpolate(hi) : std::numeric_limits<double>::quiet_NaN();
     result.footholds[i] = {hi.x(), hi.y(), std::isfinite(z) ? z : preplanned[i].z()};
   }
   return finish(outcome.status, outcome.text);

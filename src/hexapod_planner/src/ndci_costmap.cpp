@@ -3,18 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
-#include <stdexcept>
 
 namespace hexapod_planner {
 namespace {
 constexpr int kMaxSupport = 24;  // cells per axis for sigma <= 10 cells (2*10 + 1)
-
-void failRange(const char* name, double value, const char* range) {
-  std::ostringstream s;
-  s << "NdciConfig: " << name << " = " << value << " is outside the allowed range " << range;
-  throw std::invalid_argument(s.str());
-}
 
 /// One axis of the separable kernel: w_k = cos^2(a_k) and dw_k/dx = -2 cos(a_k) sin(a_k) k for the n cells
 /// of the support, with phases a_k = a0 - k * step, stepped by the angle-addition recurrence
@@ -35,10 +27,11 @@ inline void axisKernel(double a0, int n, double cos_step, double sin_step, doubl
 }
 }  // namespace
 
-void NdciConfig::validate() const {
-  if (!(sigma_x_cells >= 1.0 && sigma_x_cells <= 10.0)) failRange("sigma_x_cells", sigma_x_cells, "[1, 10] cells");
-  if (!(sigma_y_cells >= 1.0 && sigma_y_cells <= 10.0)) failRange("sigma_y_cells", sigma_y_cells, "[1, 10] cells");
-  if (!(unknown_cost >= 0.0 && unknown_cost <= 10.0)) failRange("unknown_cost", unknown_cost, "[0, 10] m");
+void NdciConfig::validate(const std::string& prefix) const {
+  using hexapod_description::validation::requireRange;
+  requireRange(prefix + "sigma_x_cells", sigma_x_cells, 1.0, 10.0, "cells");
+  requireRange(prefix + "sigma_y_cells", sigma_y_cells, 1.0, 10.0, "cells");
+  requireRange(prefix + "unknown_cost", unknown_cost, 0.0, 10.0, "m");
 }
 
 NdciCostmap::NdciCostmap(const GridLayer& edge, const NdciConfig& config)

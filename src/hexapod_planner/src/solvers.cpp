@@ -1,5 +1,7 @@
 #include "solvers.h"
 
+#include "hexapod_planner/lattice_search.h"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -211,19 +213,17 @@ SolverOutcome LmSolver::solve(const FootholdProblem& problem, const FootholdOpti
   return {FootholdStatus::kMaxIterations, "LM: iteration limit reached (best point used)", config.max_iterations};
 }
 
-// ---------------------------------------------------------------------------------------- grid search
-SolverOutcome GridSolver::solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
-                                Eigen::VectorXd& h) {
-  const double step = config.grid_step > 0.0 ? config.grid_step : problem.costmap().geometry().resolution;
+}  // namespace detail
+
+// ------------------------------------------------------------------------------------- lattice search
+SolverOutcome LatticeSearch::solve(const FootholdProblem& problem, double step, Eigen::VectorXd& h) {
   const int kk = static_cast<int>(std::floor(problem.maxAdjustment() / step + 1e-9));
   const int side = 2 * kk + 1;
   const int feet = problem.feet();
   const double alpha = problem.alpha();
   const double gamma = problem.gamma();
   const double a = problem.beta() + gamma * feet;
-  // f = sum_i [alpha J(h_i) + (beta + gamma n)|dh_i|^2] - gamma |sum_i dh_i|^2: the feet couple only
-  // through the sum of their offsets, so min over all (side^2)^n combinations = min over the lattice sum S
-  // of (min-plus convolution of the per-foot costs)(S) - gamma |S|^2. Exact, O(n side^4) instead of side^(2n).
+  // The separable shortcut of lattice_search.h: per-foot costs, min-plus convolutions, minus the coupling.
   cost_.resize(feet);
   for (int i = 0; i < feet; ++i) {
     cost_[i].resize(static_cast<std::size_t>(side) * side);
@@ -279,14 +279,14 @@ SolverOutcome GridSolver::solve(const FootholdProblem& problem, const FootholdOp
   kk_ = kk;
   step_ = step;
   level_side_ = level_side;
-  if (!std::isfinite(final_[best_index])) return {FootholdStatus::kSolverFailed, "grid: non-finite objective", feet * side * side};
+  if (!std::isfinite(final_[best_index])) return {FootholdStatus::kSolverFailed, "lattice: non-finite objective", feet * side * side};
   if (!backtrack(problem, static_cast<int>(best_index) / level_side, static_cast<int>(best_index) % level_side, h)) {
-    return {FootholdStatus::kSolverFailed, "grid: backtracking failed", feet * side * side};
+    return {FootholdStatus::kSolverFailed, "lattice: backtracking failed", feet * side * side};
   }
-  return {FootholdStatus::kOk, "grid: exhaustive lattice search", feet * side * side};
+  return {FootholdStatus::kOk, "lattice: exhaustive search", feet * side * side};
 }
 
-bool GridSolver::backtrack(const FootholdProblem& problem, int sa, int sb, Eigen::VectorXd& h) const {
+bool LatticeSearch::backtrack(const FootholdProblem& problem, int sa, int sb, Eigen::VectorXd& h) const {
   // Find each foot's offset that realises the stored minimum (recomputed bit-identically).
   const int side = side_, kk = kk_;
   for (int i = problem.feet() - 1; i >= 1; --i) {
@@ -315,7 +315,7 @@ bool GridSolver::backtrack(const FootholdProblem& problem, int sa, int sb, Eigen
   return true;
 }
 
-int GridSolver::candidates(const FootholdProblem& problem, int k, std::vector<Eigen::VectorXd>& out) {
+int LatticeSearch::candidates(const FootholdProblem& problem, int k, std::vector<Eigen::VectorXd>& out) {
   // The k best lattice sums S (distinct group shifts), each with its best per-foot split.
   order_.resize(final_.size());
   for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
@@ -334,5 +334,4 @@ int GridSolver::candidates(const FootholdProblem& problem, int k, std::vector<Ei
   return found;
 }
 
-}  // namespace detail
 }  // namespace hexapod_planner

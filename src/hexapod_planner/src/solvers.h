@@ -52,24 +52,5 @@ class LmSolver : public FootholdSolver {
   Eigen::MatrixXd jac_, jac_new_, hess_;
 };
 
-/// Exhaustive lattice search over the box with the exact separable shortcut (min-plus convolutions).
-class GridSolver : public FootholdSolver {
- public:
-  SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
-                      Eigen::VectorXd& h) override;
-  /// After solve() on @p problem: the lattice points of the @p k best lattice sums (distinct group
-  /// shifts), best first. Returns how many were written to @p out.
-  int candidates(const FootholdProblem& problem, int k, std::vector<Eigen::VectorXd>& out);
-
- private:
-  bool backtrack(const FootholdProblem& problem, int sa, int sb, Eigen::VectorXd& h) const;
-  std::vector<std::vector<double>> cost_;    // per foot: c_i over the (2K+1)^2 lattice
-  std::vector<std::vector<double>> levels_;  // min-plus partial sums
-  std::vector<double> final_;                // f over the lattice sums S
-  std::vector<int> order_;
-  int side_ = 0, kk_ = 0, level_side_ = 0;
-  double step_ = 0.0;
-};
-
 }  // namespace detail
 }  // namespace hexapod_planner

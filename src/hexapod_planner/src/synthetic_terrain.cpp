@@ -76,4 +76,35 @@ std::vector<TerrainBox> makeStrips(const GridGeometry& geometry, std::uint32_t s
   return strips;
 }
 
+std::vector<Eigen::Vector3d> tripodFootholds(const Eigen::Vector2d& body, double yaw, int group) {
+  static const double legs[6][3] = {{0.22, -0.10, -M_PI / 4}, {0.00, -0.14, -M_PI / 2}, {-0.22, -0.10, -3 * M_PI / 4},
+                                    {-0.22, 0.10, 3 * M_PI / 4}, {0.00, 0.14, M_PI / 2}, {0.22, 0.10, M_PI / 4}};
+  std::vector<Eigen::Vector3d> feet;
+  for (int k = group; k < 6; k += 2) {
+    const Eigen::Vector2d local(legs[k][0] + 0.24 * std::cos(legs[k][2]), legs[k][1] + 0.24 * std::sin(legs[k][2]));
+    const Eigen::Vector2d world = body + Eigen::Vector2d(std::cos(yaw) * local.x() - std::sin(yaw) * local.y(),
+                                                         std::sin(yaw) * local.x() + std::cos(yaw) * local.y());
+    feet.emplace_back(world.x(), world.y(), 0.0);
+  }
+  return feet;
+}
+
+std::vector<Eigen::Vector3d> randomTripod(const GridGeometry& g, std::mt19937& rng, double margin) {
+  std::uniform_real_distribution<double> ux(g.origin.x(), g.origin.x() + g.rows * g.resolution);
+  std::uniform_real_distribution<double> uy(g.origin.y(), g.origin.y() + g.cols * g.resolution);
+  std::uniform_real_distribution<double> uyaw(-0.3, 0.3);
+  while (true) {
+    const auto feet = tripodFootholds({ux(rng), uy(rng)}, uyaw(rng), static_cast<int>(rng() % 2));
+    bool inside = true;
+    for (const auto& p : feet) {
+      for (double dx : {-margin, margin}) {
+        for (double dy : {-margin, margin}) {
+          if (!g.contains(p.head<2>() + Eigen::Vector2d(dx, dy))) inside = false;
+        }
+      }
+    }
+    if (inside) return feet;
+  }
+}
+
 }  // namespace hexapod_planner

@@ -23,7 +23,7 @@ hexapod_msgs::ElevationMap smallMap() {
 
 TEST(Conversions, LayerFollowsTheMessageConvention) {
   const hexapod_msgs::ElevationMap m = smallMap();
-  const GridLayer layer = ros_layer::layerFromMsg(m, m.elevation, "elevation");
+  const GridLayer layer = ros_layer::layersFromMsg(m).elevation;
   EXPECT_EQ(layer.rows(), 3);
   EXPECT_EQ(layer.cols(), 2);
   EXPECT_EQ(layer.at(1, 1), 3.f);  // value(i, j) = layer[i * cols + j]
@@ -36,14 +36,14 @@ TEST(Conversions, LayerFollowsTheMessageConvention) {
 TEST(Conversions, RejectsInconsistentMaps) {
   hexapod_msgs::ElevationMap m = smallMap();
   m.edge.pop_back();
-  EXPECT_THROW(ros_layer::layerFromMsg(m, m.edge, "edge"), std::invalid_argument);
+  EXPECT_THROW(ros_layer::layersFromMsg(m), std::invalid_argument);
   m = smallMap();
   m.resolution = 0.0;
-  EXPECT_THROW(ros_layer::layerFromMsg(m, m.elevation, "elevation"), std::invalid_argument);
+  EXPECT_THROW(ros_layer::layersFromMsg(m), std::invalid_argument);
   m = smallMap();
   m.rows = 0;
   m.elevation.clear();
-  EXPECT_THROW(ros_layer::layerFromMsg(m, m.elevation, "elevation"), std::invalid_argument);
+  EXPECT_THROW(ros_layer::layersFromMsg(m), std::invalid_argument);
 }
 
 TEST(Conversions, PlanEchoesTheRequest) {

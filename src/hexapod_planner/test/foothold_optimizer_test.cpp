@@ -5,22 +5,46 @@
 #include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/synthetic_terrain.h"
 
+#include "compared_solvers.h"
+#include "grid_oracle.h"
 #include "test_maps.h"
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace hexapod_planner {
 namespace {
 
-FootholdOptimizerConfig configFor(SolverType type) {
+/// A solver under test: the production pair (SolverType), the benchmark's other NLopt algorithms, and the
+/// grid oracle (exhaustive lattice search, exact on its lattice).
+struct Backend {
+  std::string name;
+  bool grid;
+  std::function<std::unique_ptr<FootholdSolver>(double grid_step)> make;  ///< grid_step: the oracle's lattice
+};
+/// The default configuration without a wall-time limit in reach: on a busy machine a solve can be
+/// preempted for longer than max_time (5 ms), and the comparisons below are about the optimum, not time
+/// (timing is the benchmark's job). Unloaded, no solve comes near 5 ms, so the results are the default's.
+FootholdOptimizerConfig untimedConfig() {
   FootholdOptimizerConfig cfg;
-  cfg.solver = type;
+  cfg.max_time = 10.0;
   return cfg;
+}
+
+std::vector<Backend> backends(bool with_grid = true) {
+  std::vector<Backend> all;
+  for (const bench::ComparedSolver& s : bench::comparedSolvers())
+    all.push_back({s.name, false, [make = s.make](double) { return make(); }});
+  if (with_grid) all.push_back({"grid", true, [](double step) { return std::make_unique<test::GridOracle>(step); }});
+  return all;
 }
 
 /// A step along x at x_step: ground 0 below, 0.12 m above; edge = max |difference| to the 8 neighbours.
@@ -70,7 +94,7 @@ TEST(FootholdProblem, ValueIsEq9AndGradientMatchesFiniteDifferences) {
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> u(-0.06, 0.06);
   for (int k = 0; k < 300; ++k) {
-    const auto feet = test::randomTripod(m.edge.geometry(), rng, 0.06);
+    const auto feet = randomTripod(m.edge.geometry(), rng, 0.06);
     Eigen::VectorXd h_pre(6);
     for (int i = 0; i < 3; ++i) h_pre.segment<2>(2 * i) = feet[i].head<2>();
     const FootholdProblem problem(map, h_pre, 1.3, 4.0, 2.5, 0.06);
@@ -99,7 +123,7 @@ TEST(FootholdProblem, LmResidualFormSquaresToObjectiveAndJacobianIsExact) {
   std::uniform_real_distribution<double> u(-0.06, 0.06);
   const double c = 1e-3, alpha = 1.7;
   for (int k = 0; k < 200; ++k) {
-    const auto feet = test::randomTripod(m.edge.geometry(), rng, 0.06);
+    const auto feet = randomTripod(m.edge.geometry(), rng, 0.06);
     Eigen::VectorXd h_pre(6);
     for (int i = 0; i < 3; ++i) h_pre.segment<2>(2 * i) = feet[i].head<2>();
     const FootholdProblem problem(map, h_pre, alpha, 3.0, 1.0, 0.06);
@@ -127,7 +151,7 @@ TEST(SolverNames, RoundTripAndRejectUnknown) {
   try {
     solverFromString("newton");
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const hexapod_description::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("newton"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("lbfgs"), std::string::npos);
   }
@@ -137,69 +161,83 @@ TEST(FootholdOptimizerConfig, ValidateNamesParameterValueAndRange) {
   FootholdOptimizerConfig cfg;
   EXPECT_NO_THROW(cfg.validate());
   cfg.max_adjustment = -0.2;
-  try {
-    cfg.validate();
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("max_adjustment"), std::string::npos) << what;
-    EXPECT_NE(what.find("-0.2"), std::string::npos) << what;
-    EXPECT_NE(what.find("(0, 0.5]"), std::string::npos) << what;
-  }
+  test::expectParameterError([&] { cfg.validate(); }, {"max_adjustment", "-0.2", "(0, 0.5]"});
   cfg = FootholdOptimizerConfig();
   cfg.beta = 0.0;
-  EXPECT_THROW(FootholdOptimizer{cfg}, std::invalid_argument);
+  EXPECT_THROW(FootholdOptimizer{cfg}, hexapod_description::ParameterError);
+  EXPECT_THROW(makeNloptSolver("LD_NO_SUCH_ALGORITHM"), std::invalid_argument);
+}
+
+/// config.solver selects the same backend as makeSolver(): bit-identical results on the strips map (no
+/// time limit in reach, so a busy machine cannot make the two runs differ).
+TEST(FootholdOptimizer, ConfigSolverIsTheProductionBackend) {
+  const test::StripsMap m = test::stripsMap();
+  const NdciCostmap map(m.edge, NdciConfig());
+  for (SolverType type : allSolvers()) {
+    FootholdOptimizerConfig cfg = untimedConfig();
+    cfg.solver = type;
+    FootholdOptimizer by_config(cfg);
+    FootholdOptimizer by_backend(cfg, makeSolver(type));
+    std::mt19937 rng(5);
+    for (int k = 0; k < 100; ++k) {
+      const auto feet = randomTripod(m.edge.geometry(), rng, 0.06);
+      const FootholdResult a = by_config.solve(map, &m.elevation, feet);
+      const FootholdResult b = by_backend.solve(map, &m.elevation, feet);
+      EXPECT_EQ(a.cost_after, b.cost_after) << toString(type);
+      EXPECT_EQ(a.solver, type);
+    }
+  }
 }
 
 /// For every solver: within the box, never worse than h_pre, status OK or limit, on many strips problems.
 TEST(FootholdOptimizer, EverySolverStaysInBoundsAndNeverWorsens) {
   const test::StripsMap m = test::stripsMap();
   const NdciCostmap map(m.edge, NdciConfig());
-  for (SolverType type : allSolvers()) {
-    FootholdOptimizer opt(configFor(type));
+  for (const Backend& b : backends()) {
+    FootholdOptimizer opt(untimedConfig(), b.make(0.0));
     std::mt19937 rng(21);
     int improved = 0;
     for (int k = 0; k < 400; ++k) {
-      const auto feet = test::randomTripod(m.edge.geometry(), rng, 0.0);  // boxes may leave the map
+      const auto feet = randomTripod(m.edge.geometry(), rng, 0.0);  // boxes may leave the map
       const FootholdResult res = opt.solve(map, &m.elevation, feet);
       ASSERT_TRUE(res.status == FootholdStatus::kOk || res.status == FootholdStatus::kMaxIterations)
-          << toString(type) << ": " << res.status_text;
+          << b.name << ": " << res.status_text;
       ASSERT_EQ(res.footholds.size(), 3u);
       for (int i = 0; i < 3; ++i) {
         EXPECT_LE((res.footholds[i].head<2>() - feet[i].head<2>()).lpNorm<Eigen::Infinity>(), 0.06 + 1e-12);
         // z from the elevation layer at h* (flat ground 0 or strip top 0.12, interpolated at borders).
-        EXPECT_NEAR(res.footholds[i].z(), interpolateHeight(m.elevation, res.footholds[i].head<2>()), 1e-12);
+        EXPECT_NEAR(res.footholds[i].z(), m.elevation.interpolate(res.footholds[i].head<2>()), 1e-12);
       }
-      EXPECT_LE(res.cost_after, res.cost_before + 1e-15) << toString(type);
+      EXPECT_LE(res.cost_after, res.cost_before + 1e-15) << b.name;
       Eigen::VectorXd h_pre(6);
       for (int i = 0; i < 3; ++i) h_pre.segment<2>(2 * i) = feet[i].head<2>();
       const FootholdProblem problem(map, h_pre, 1.0, 5.0, 2.0, 0.06);
       EXPECT_NEAR(problem.value(res.h), res.cost_after, 1e-12);  // the reported cost is the true f(h*)
       if (res.cost_after < res.cost_before - 1e-6) ++improved;
     }
-    EXPECT_GT(improved, 40) << toString(type);  // feet near edges are common on the strips map
+    EXPECT_GT(improved, 40) << b.name;  // feet near edges are common on the strips map
   }
 }
 
 TEST(FootholdOptimizer, MovesAFootOffASingleEdgeInTheExpectedDirection) {
   const StepMap m = stepMap();
   const NdciCostmap map(m.edge, NdciConfig());
-  for (SolverType type : allSolvers()) {
-    FootholdOptimizer opt(configFor(type));
+  for (const Backend& b : backends()) {
+    FootholdOptimizer opt(untimedConfig(), b.make(0.0));
     for (double offset : {-0.012, -0.004, 0.004, 0.012}) {
       // One foot on the edge, near side determined by the offset; expected to leave towards that side.
       const std::vector<Eigen::Vector3d> feet = {{m.x_step + offset, 0.5, 0.0}};
       const FootholdResult res = opt.solve(map, &m.elevation, feet);
-      ASSERT_EQ(res.status, FootholdStatus::kOk) << toString(type) << " " << res.status_text;
+      ASSERT_EQ(res.status, FootholdStatus::kOk) << b.name << " " << res.status_text;
       const double dx = res.footholds[0].x() - feet[0].x();
-      EXPECT_GT(dx * offset, 0.0) << toString(type) << " offset " << offset << " dx " << dx;
-      EXPECT_GE(std::abs(dx), 0.02) << toString(type) << " offset " << offset;
+      EXPECT_GT(dx * offset, 0.0) << b.name << " offset " << offset << " dx " << dx;
+      EXPECT_GE(std::abs(dx), 0.02) << b.name << " offset " << offset;
       // Along the edge nothing pulls but the quadratic: back to y_pre within the solvers' step tolerance.
-      EXPECT_NEAR(res.footholds[0].y(), 0.5, FootholdOptimizerConfig().x_tolerance) << toString(type);
+      EXPECT_NEAR(res.footholds[0].y(), 0.5, FootholdOptimizerConfig().x_tolerance) << b.name;
       const double j_after = map.evaluate(res.footholds[0].head<2>());
-      EXPECT_LT(j_after, 0.1 * map.evaluate(feet[0].head<2>())) << toString(type);
+      EXPECT_LT(j_after, 0.1 * map.evaluate(feet[0].head<2>())) << b.name;
       // z: top of the step above it, ground below.
-      EXPECT_NEAR(res.footholds[0].z(), offset > 0 ? 0.12 : 0.0, 1e-6) << toString(type);
+      EXPECT_NEAR(res.footholds[0].z(), offset > 0 ? 0.12 : 0.0, 1e-6) << b.name;
     }
   }
 }
@@ -209,23 +247,23 @@ TEST(FootholdOptimizer, GammaCouplingMovesTheGroupTogether) {
   const NdciCostmap map(m.edge, NdciConfig());
   // Foot 0 on the edge (will move -x); feet 1 and 2 on flat ground far from any edge.
   const std::vector<Eigen::Vector3d> feet = {{m.x_step - 0.006, 0.5, 0.0}, {0.45, 0.2, 0.0}, {0.45, 0.8, 0.0}};
-  for (SolverType type : allSolvers()) {
-    FootholdOptimizerConfig cfg = configFor(type);
+  for (const Backend& b : backends()) {
+    FootholdOptimizerConfig cfg = untimedConfig();
     cfg.beta = 1.0;
     cfg.gamma = 0.0;
-    const FootholdResult free_feet = FootholdOptimizer(cfg).solve(map, &m.elevation, feet);
+    const FootholdResult free_feet = FootholdOptimizer(cfg, b.make(0.0)).solve(map, &m.elevation, feet);
     cfg.gamma = 20.0;
-    const FootholdResult coupled = FootholdOptimizer(cfg).solve(map, &m.elevation, feet);
+    const FootholdResult coupled = FootholdOptimizer(cfg, b.make(0.0)).solve(map, &m.elevation, feet);
     for (const FootholdResult* res : {&free_feet, &coupled}) ASSERT_EQ(res->status, FootholdStatus::kOk) << res->status_text;
     const double d0_free = free_feet.footholds[0].x() - feet[0].x();
-    EXPECT_LT(d0_free, -0.02) << toString(type);
+    EXPECT_LT(d0_free, -0.02) << b.name;
     for (int i : {1, 2}) {
       // Without coupling a flat foot has no reason to move; with strong coupling it follows foot 0.
-      EXPECT_NEAR(free_feet.footholds[i].x(), feet[i].x(), type == SolverType::kGrid ? 1e-12 : 1e-4) << toString(type);
+      EXPECT_NEAR(free_feet.footholds[i].x(), feet[i].x(), b.grid ? 1e-12 : 1e-4) << b.name;
       const double di = coupled.footholds[i].x() - feet[i].x();
       const double d0 = coupled.footholds[0].x() - feet[0].x();
-      EXPECT_LT(di, -0.005) << toString(type) << " foot " << i;
-      EXPECT_GT(di / d0, 0.5) << toString(type) << " foot " << i << " d0 " << d0 << " di " << di;
+      EXPECT_LT(di, -0.005) << b.name << " foot " << i;
+      EXPECT_GT(di / d0, 0.5) << b.name << " foot " << i << " d0 " << d0 << " di " << di;
     }
   }
 }
@@ -277,21 +315,20 @@ void compareOneFootWithEnumeration(const test::StripsMap& m, unsigned seed, doub
   // Tolerance: the 1 mm lattice's optimum is at most ~0.7 mm from the continuous one, i.e. worse by at
   // most ~1e-5 (curvature < 100 1/m); a solver agrees if it is not worse than the lattice by 1e-6.
   const double tolerance = 1e-6;
-  for (SolverType type : allSolvers()) {
-    FootholdOptimizerConfig cfg = configFor(type);
-    if (type == SolverType::kGrid) cfg.grid_step = 0.001;
-    FootholdOptimizer opt(cfg);
+  for (const Backend& b : backends()) {
+    FootholdOptimizerConfig cfg = untimedConfig();
+    FootholdOptimizer opt(cfg, b.make(0.001));
     int agree = 0;
     for (std::size_t k = 0; k < problems.size(); ++k) {
       const FootholdResult res = opt.solve(map, nullptr, problems[k]);
       EXPECT_LE(res.cost_after, (1.0 + relative) * enumerated[k] + tolerance)
-          << toString(type) << " problem " << k << " at " << problems[k][0].transpose() << ": " << res.status_text;
+          << b.name << " problem " << k << " at " << problems[k][0].transpose() << ": " << res.status_text;
       if (res.cost_after <= enumerated[k] + tolerance) ++agree;
-      if (type == SolverType::kGrid) {
+      if (b.grid) {
         EXPECT_NEAR(res.cost_after, enumerated[k], 1e-12);
       }
     }
-    EXPECT_GE(agree, min_rate * problems.size()) << toString(type);
+    EXPECT_GE(agree, min_rate * problems.size()) << b.name;
   }
 }
 
@@ -325,7 +362,7 @@ TEST(FootholdOptimizer, ThreeFeetOnACoarseBoxAgreeWithExhaustiveSearch) {
   const double lim = 0.02, step = 0.005;  // 9 x 9 offsets per foot: 81^3 = 531441 combinations
   int tested = 0;
   while (tested < 12) {
-    const auto feet = test::randomTripod(m.edge.geometry(), rng, lim);
+    const auto feet = randomTripod(m.edge.geometry(), rng, lim);
     double on_edge = 0.0;
     for (const auto& p : feet) on_edge += map.evaluate(p.head<2>());
     if (on_edge < 1e-3) continue;
@@ -334,17 +371,16 @@ TEST(FootholdOptimizer, ThreeFeetOnACoarseBoxAgreeWithExhaustiveSearch) {
     const FootholdProblem problem(map, h_pre, 1.0, 5.0, 2.0, lim);
     Eigen::VectorXd best_h;
     const double enumerated = bruteForce(problem, step, &best_h);
-    for (SolverType type : allSolvers()) {
-      FootholdOptimizerConfig cfg = configFor(type);
+    for (const Backend& b : backends()) {
+      FootholdOptimizerConfig cfg = untimedConfig();
       cfg.max_adjustment = lim;
-      cfg.grid_step = step;
-      const FootholdResult res = FootholdOptimizer(cfg).solve(map, nullptr, feet);
-      if (type == SolverType::kGrid) {
+      const FootholdResult res = FootholdOptimizer(cfg, b.make(step)).solve(map, nullptr, feet);
+      if (b.grid) {
         // The separable shortcut is exact: same optimum as the brute force.
         EXPECT_NEAR(res.cost_after, enumerated, 1e-12);
         EXPECT_LE((res.h - best_h).cwiseAbs().maxCoeff(), 1e-12);
       } else {
-        EXPECT_LE(res.cost_after, enumerated + 1e-6) << toString(type) << ": " << res.status_text;
+        EXPECT_LE(res.cost_after, enumerated + 1e-6) << b.name << ": " << res.status_text;
       }
     }
     ++tested;
@@ -357,12 +393,12 @@ TEST(FootholdOptimizer, StationaryStartReturnsAtOnceWithElevationZ) {
   GridLayer elevation(g, 0.05f);
   const NdciCostmap map(flat_edge, NdciConfig());
   const std::vector<Eigen::Vector3d> feet = {{0.5, 0.3, 0.2}, {0.9, 0.5, 0.2}, {0.5, 0.7, 0.2}};
-  for (SolverType type : allSolvers()) {
-    FootholdOptimizer opt(configFor(type));
+  for (const Backend& b : backends()) {
+    FootholdOptimizer opt(untimedConfig(), b.make(0.0));
     const FootholdResult res = opt.solve(map, &elevation, feet);
     EXPECT_EQ(res.status, FootholdStatus::kOk);
-    if (type != SolverType::kGrid) {
-      EXPECT_EQ(res.iterations, 0) << toString(type);
+    if (!b.grid) {
+      EXPECT_EQ(res.iterations, 0) << b.name;
     }
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR((res.footholds[i].head<2>() - feet[i].head<2>()).norm(), 0.0, 1e-15);
@@ -395,12 +431,12 @@ TEST(FootholdOptimizer, IterationLimitKeepsBestFeasiblePoint) {
   const StepMap m = stepMap();
   const NdciCostmap map(m.edge, NdciConfig());
   const std::vector<Eigen::Vector3d> feet = {{m.x_step - 0.006, 0.5, 0.0}};
-  for (SolverType type : {SolverType::kLbfgs, SolverType::kSlsqp, SolverType::kMma, SolverType::kCcsaq, SolverType::kLm}) {
-    FootholdOptimizerConfig cfg = configFor(type);
+  for (const Backend& b : backends(false)) {
+    FootholdOptimizerConfig cfg = untimedConfig();
     cfg.max_iterations = 2;
-    const FootholdResult res = FootholdOptimizer(cfg).solve(map, &m.elevation, feet);
-    EXPECT_EQ(res.status, FootholdStatus::kMaxIterations) << toString(type) << ": " << res.status_text;
-    EXPECT_LE(res.cost_after, res.cost_before) << toString(type);
+    const FootholdResult res = FootholdOptimizer(cfg, b.make(0.0)).solve(map, &m.elevation, feet);
+    EXPECT_EQ(res.status, FootholdStatus::kMaxIterations) << b.name << ": " << res.status_text;
+    EXPECT_LE(res.cost_after, res.cost_before) << b.name;
     EXPECT_LE(std::abs(res.footholds[0].x() - feet[0].x()), 0.06 + 1e-12);
   }
 }
@@ -409,12 +445,12 @@ TEST(FootholdOptimizer, TimeLimitKeepsBestFeasiblePoint) {
   const StepMap m = stepMap();
   const NdciCostmap map(m.edge, NdciConfig());
   const std::vector<Eigen::Vector3d> feet = {{m.x_step - 0.006, 0.5, 0.0}, {0.5, 0.3, 0.0}};
-  for (SolverType type : {SolverType::kLbfgs, SolverType::kSlsqp, SolverType::kMma, SolverType::kCcsaq, SolverType::kLm}) {
-    FootholdOptimizerConfig cfg = configFor(type);
+  for (const Backend& b : backends(false)) {
+    FootholdOptimizerConfig cfg = untimedConfig();
     cfg.max_time = 1e-9;  // expires before the first iteration completes
-    const FootholdResult res = FootholdOptimizer(cfg).solve(map, &m.elevation, feet);
-    EXPECT_EQ(res.status, FootholdStatus::kMaxIterations) << toString(type) << ": " << res.status_text;
-    EXPECT_LE(res.cost_after, res.cost_before) << toString(type);
+    const FootholdResult res = FootholdOptimizer(cfg, b.make(0.0)).solve(map, &m.elevation, feet);
+    EXPECT_EQ(res.status, FootholdStatus::kMaxIterations) << b.name << ": " << res.status_text;
+    EXPECT_LE(res.cost_after, res.cost_before) << b.name;
     for (int i = 0; i < 2; ++i)
       EXPECT_LE((res.footholds[i].head<2>() - feet[i].head<2>()).lpNorm<Eigen::Infinity>(), 0.06 + 1e-12);
   }

@@ -1,7 +1,6 @@
 // Tests of the NDCI costmap (Eq. 1-2) against independent truth: central finite differences, a naive
 // all-cells evaluation of the normalised Eq. 1 written from the formula, the closed form of the 1-cell
 // kernel, partition of unity, and continuity across cell and support boundaries.
-#include "hexapod_planner/grid_layer.h"
 #include "hexapod_planner/ndci_costmap.h"
 
 #include "test_maps.h"
@@ -275,18 +274,10 @@ TEST(NdciCostmap, UnknownCellsAreNotSafe) {
 TEST(NdciConfig, ValidateNamesParameterValueAndRange) {
   NdciConfig cfg;
   cfg.sigma_x_cells = 0.5;
-  try {
-    cfg.validate();
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("sigma_x_cells"), std::string::npos) << what;
-    EXPECT_NE(what.find("0.5"), std::string::npos) << what;
-    EXPECT_NE(what.find("[1, 10]"), std::string::npos) << what;
-  }
+  test::expectParameterError([&] { cfg.validate(); }, {"sigma_x_cells", "0.5", "[1, 10]"});
   cfg = NdciConfig();
   cfg.unknown_cost = -1.0;
-  EXPECT_THROW(cfg.validate(), std::invalid_argument);
+  EXPECT_THROW(cfg.validate(), hexapod_description::ParameterError);
   EXPECT_NO_THROW(NdciConfig().validate());
 }
 
@@ -301,18 +292,18 @@ TEST(InterpolateHeight, BilinearExactOnPlanesAndNanAware) {
   std::uniform_real_distribution<double> uy(g.origin.y() + 0.5 * g.resolution, g.origin.y() + (g.cols - 0.5) * g.resolution);
   for (int k = 0; k < 1000; ++k) {
     const Eigen::Vector2d p(ux(rng), uy(rng));
-    EXPECT_NEAR(interpolateHeight(plane, p), height(p), 1e-6);
+    EXPECT_NEAR(plane.interpolate(p), height(p), 1e-6);
   }
   // One unknown corner: the other three (renormalised) decide.
   GridLayer holes(g, 0.1f);
   holes.at(5, 5) = NAN;
   const Eigen::Vector2d mid = 0.5 * (g.cellCenter(5, 5) + g.cellCenter(6, 6));
-  EXPECT_NEAR(interpolateHeight(holes, mid), 0.1, 1e-6);
+  EXPECT_NEAR(holes.interpolate(mid), 0.1, 1e-6);
   // Only unknown cells contribute: NaN. Outside the map: NaN.
-  EXPECT_TRUE(std::isnan(interpolateHeight(holes, g.cellCenter(5, 5))));
-  EXPECT_TRUE(std::isnan(interpolateHeight(holes, g.cellCenter(-1, 3))));
+  EXPECT_TRUE(std::isnan(holes.interpolate(g.cellCenter(5, 5))));
+  EXPECT_TRUE(std::isnan(holes.interpolate(g.cellCenter(-1, 3))));
   // Between the outermost centre and the border: the border cell's value.
-  EXPECT_NEAR(interpolateHeight(plane, g.cellCenter(0, 4) - Eigen::Vector2d(0.4 * g.resolution, 0)),
+  EXPECT_NEAR(plane.interpolate(g.cellCenter(0, 4) - Eigen::Vector2d(0.4 * g.resolution, 0)),
               plane.at(0, 4), 1e-6);
 }
 

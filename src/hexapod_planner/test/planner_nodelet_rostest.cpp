@@ -8,6 +8,8 @@
 #include "hexapod_planner/ros/params.h"
 #include "hexapod_planner/synthetic_terrain.h"
 
+#include <hexapod_description/ros/grid_conversions.h>
+
 #include <gtest/gtest.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
@@ -85,16 +87,14 @@ class PlannerNodeletTest : public ::testing::Test {
     box.width = 2.0;
     const GridLayer elevation = makeBoxElevation(g, {box});
     const GridLayer edge = edgeMapFromElevation(elevation);
+    hexapod_description::TerrainGrid grid;
+    grid.geometry = g;
+    grid.elevation = elevation.data();
+    grid.edge = edge.data();
     hexapod_msgs::ElevationMap map;
+    hexapod_description::toMessage(grid, map);
     map.header.stamp = stamp;
     map.header.frame_id = "odom";
-    map.resolution = g.resolution;
-    map.rows = g.rows;
-    map.cols = g.cols;
-    map.origin.x = g.origin.x();
-    map.origin.y = g.origin.y();
-    map.elevation = elevation.data();
-    map.edge = edge.data();
     map.edge[5 * 50 + 7] = NAN;  // an unknown cell far from the feet
     return map;
   }
@@ -177,8 +177,9 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   EXPECT_LT(plan->cost_after, 0.2 * plan->cost_before);
 
   // The core library on the same input.
-  const GridLayer elevation = ros_layer::layerFromMsg(map, map.elevation, "elevation");
-  const NdciCostmap costmap(ros_layer::layerFromMsg(map, map.edge, "edge"), params.ndci);
+  const ros_layer::MapLayers layers = ros_layer::layersFromMsg(map);
+  const GridLayer& elevation = layers.elevation;
+  const NdciCostmap costmap(layers.edge, params.ndci);
   FootholdOptimizer optimizer(params.optimizer);
   const FootholdResult core = optimizer.solve(costmap, &elevation, ros_layer::preplannedFromMsg(request), request.max_adjustment);
   EXPECT_EQ(static_cast<int>(core.status), plan->status);
@@ -235,20 +236,20 @@ TEST(PlannerParams, ValidationNamesParameterValueAndRange) {
   try {
     ros_layer::loadPlannerParams(bad);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const hexapod_description::ParameterError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("max_adjustment"), std::string::npos) << what;
     EXPECT_NE(what.find("-0.25"), std::string::npos) << what;
   }
   bad.setParam("max_adjustment", 0.05);
   bad.setParam("solver", std::string("newton"));
-  EXPECT_THROW(ros_layer::loadPlannerParams(bad), std::invalid_argument);
+  EXPECT_THROW(ros_layer::loadPlannerParams(bad), hexapod_description::ParameterError);
   bad.setParam("solver", std::string("lm"));
   bad.setParam("map_timeout", 0.0);
   try {
     ros_layer::loadPlannerParams(bad);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const hexapod_description::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("map_timeout"), std::string::npos) << e.what();
   }
   bad.setParam("map_timeout", 2.0);

@@ -1,13 +1,17 @@
-// Shared synthetic inputs for the planner's unit tests.
+// Shared synthetic inputs and checks for the planner's unit tests.
 #pragma once
 
-#include "hexapod_planner/grid_layer.h"
+#include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/synthetic_terrain.h"
 
-#include <Eigen/Core>
+#include <hexapod_description/validation.h>
 
-#include <cmath>
-#include <random>
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+#include <string>
+
 #include <vector>
 
 namespace hexapod_planner {
@@ -42,37 +46,16 @@ inline StripsMap stripsMap() {
   return m;
 }
 
-/// Nominal tripod footholds (the launch convention's stance: foot 0.24 m from the hip along the leg's
-/// mounting direction) for a body at @p body with yaw @p yaw; group 0 = legs {0, 2, 4}, 1 = {1, 3, 5}.
-inline std::vector<Eigen::Vector3d> tripodFootholds(const Eigen::Vector2d& body, double yaw, int group) {
-  static const double legs[6][3] = {{0.22, -0.10, -M_PI / 4}, {0.00, -0.14, -M_PI / 2}, {-0.22, -0.10, -3 * M_PI / 4},
-                                    {-0.22, 0.10, 3 * M_PI / 4}, {0.00, 0.14, M_PI / 2}, {0.22, 0.10, M_PI / 4}};
-  std::vector<Eigen::Vector3d> feet;
-  for (int k = group; k < 6; k += 2) {
-    const Eigen::Vector2d local(legs[k][0] + 0.24 * std::cos(legs[k][2]), legs[k][1] + 0.24 * std::sin(legs[k][2]));
-    const Eigen::Vector2d world = body + Eigen::Vector2d(std::cos(yaw) * local.x() - std::sin(yaw) * local.y(),
-                                                         std::sin(yaw) * local.x() + std::cos(yaw) * local.y());
-    feet.emplace_back(world.x(), world.y(), 0.0);
-  }
-  return feet;
-}
-
-/// A random tripod inside @p g with every foot's box (+-margin) inside the map.
-inline std::vector<Eigen::Vector3d> randomTripod(const GridGeometry& g, std::mt19937& rng, double margin) {
-  std::uniform_real_distribution<double> ux(g.origin.x(), g.origin.x() + g.rows * g.resolution);
-  std::uniform_real_distribution<double> uy(g.origin.y(), g.origin.y() + g.cols * g.resolution);
-  std::uniform_real_distribution<double> uyaw(-0.3, 0.3);
-  while (true) {
-    const auto feet = tripodFootholds({ux(rng), uy(rng)}, uyaw(rng), static_cast<int>(rng() % 2));
-    bool inside = true;
-    for (const auto& p : feet) {
-      for (double dx : {-margin, margin}) {
-        for (double dy : {-margin, margin}) {
-          if (!g.contains(p.head<2>() + Eigen::Vector2d(dx, dy))) inside = false;
-        }
-      }
-    }
-    if (inside) return feet;
+/// Expects @p f to throw hexapod_description::ParameterError whose message contains each of @p parts
+/// (the parameter's name, its value, the allowed range).
+template <typename F>
+void expectParameterError(F f, std::initializer_list<const char*> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception";
+  } catch (const hexapod_description::ParameterError& e) {
+    const std::string what = e.what();
+    for (const char* part : parts) EXPECT_NE(what.find(part), std::string::npos) << what;
   }
 }
 

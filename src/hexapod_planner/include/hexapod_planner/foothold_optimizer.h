@@ -8,12 +8,13 @@
  *
  * with h = [h_0^T h_1^T ...]^T the horizontal footholds of the swinging group in the request's order
  * (Eq. 6). For n = 3 feet Q is exactly the 6x6 matrix printed as Eq. 10, and dh^T Q dh is the sum of
- * the squared pairwise differences of Eq. 11. Solvers are interchangeable behind one interface
- * (SolverType). No ROS in this header.
+ * the squared pairwise differences of Eq. 11. Two production solvers sit behind one interface
+ * (SolverType): NLopt's bounded LBFGS with a lattice seed (the default) and a projected Levenberg-Marquardt
+ * (the paper's method); docs/planner.md gives each one's role. Other backends (the benchmark's extra NLopt
+ * algorithms, the tests' grid oracle) plug in through FootholdSolver. No ROS in this header.
  */
 #pragma once
 
-#include "hexapod_planner/grid_layer.h"
 #include "hexapod_planner/ndci_costmap.h"
 
 #include <Eigen/Core>
@@ -26,25 +27,19 @@
 
 namespace hexapod_planner {
 
-namespace detail {
-class GridSolver;
-}
+class LatticeSearch;
 
-/// The available solvers (names as accepted by solverFromString()).
+/// The production solvers (names as accepted by solverFromString()).
 enum class SolverType {
-  kLbfgs,   ///< "lbfgs": NLopt LD_LBFGS (bounded low-storage BFGS)
-  kSlsqp,   ///< "slsqp": NLopt LD_SLSQP
-  kMma,     ///< "mma":   NLopt LD_MMA
-  kCcsaq,   ///< "ccsaq": NLopt LD_CCSAQ
-  kLm,      ///< "lm":    projected Levenberg-Marquardt in residual form (the paper's method)
-  kGrid,    ///< "grid":  exhaustive search over the box on a lattice (baseline, exact separable shortcut)
+  kLbfgs,   ///< "lbfgs": NLopt LD_LBFGS (bounded low-storage BFGS) + lattice seed: the default
+  kLm,      ///< "lm":    projected Levenberg-Marquardt in residual form (the paper's method) + lattice seed
 };
 
 /// All solver types, in the order above.
 const std::vector<SolverType>& allSolvers();
-/// "lbfgs", "slsqp", "mma", "ccsaq", "lm", "grid".
+/// "lbfgs", "lm".
 std::string toString(SolverType type);
-/// Inverse of toString(); throws std::invalid_argument listing the allowed names.
+/// Inverse of toString(); throws hexapod_description::ParameterError ("solver = ...") listing the names.
 SolverType solverFromString(const std::string& name);
 
 /// Outcome codes; numerically identical to hexapod_msgs/FootholdPlan's STATUS_* constants.
@@ -72,7 +67,6 @@ struct FootholdOptimizerConfig {
   /// The start is stationary (solve returns at once) if |projected grad f(h_pre)|_inf <= this [m/m].
   /// Allowed [0, 1e-2].
   double gradient_tolerance = 1e-10;
-  double grid_step = 0.0;  ///< lattice step of the "grid" solver [m]; <= 0: the map resolution. Allowed <= 0.1
   /// LM residual offset c [m]: the terrain residual is r_i = sqrt(alpha (J(h_i) + c)), which keeps its
   /// Jacobian bounded where J = 0 (c only adds a constant to f). Allowed (0, 1].
   double lm_residual_offset = 1e-3;
@@ -80,7 +74,7 @@ struct FootholdOptimizerConfig {
   /// heuristic cost ~0.4 ms per call.
   int lbfgs_memory = 10;
   /// Globalisation of the continuous solvers: also search the box on a lattice of this step [m] (exact,
-  /// separable, see the "grid" solver) and, if its best point beats the local optimum found from h_pre,
+  /// separable, see LatticeSearch) and, if its best point beats the local optimum found from h_pre,
   /// polish from there too. Catches the other side of an edge, which a local solver started at h_pre
   /// cannot see. The step is capped at dh_lim (>= 3 x 3 points per foot). 0 disables; < 0: the map resolution. Allowed (-inf, 0.1] m. Default 0.04 m (two 2 cm
   /// cells, a 3 x 3 lattice per foot at dh_lim = 0.06 m): in the benchmark it cut LBFGS's mean gap from
@@ -100,8 +94,9 @@ struct FootholdOptimizerConfig {
   /// the local optimum from h_pre is skipped (same basin), allowed [0, 10].
   double seed_separation = 1.5;
 
-  /// Throws std::invalid_argument naming the parameter, its value and the allowed range.
-  void validate() const;
+  /// Throws hexapod_description::ParameterError naming the parameter (`prefix` + field name), its value and
+  /// the allowed range.
+  void validate(const std::string& prefix = "") const;
 };
 
 /// The answer for one step.
@@ -177,10 +172,18 @@ class FootholdSolver {
   /// Minimise problem.value over the box starting from (and returning in) @p h, which is h_pre on entry.
   virtual SolverOutcome solve(const FootholdProblem& problem, const FootholdOptimizerConfig& config,
                               Eigen::VectorXd& h) = 0;
+  /// True for a solver that searches the whole box itself (the tests' grid oracle): FootholdOptimizer then
+  /// runs it even from a stationary start and adds no lattice seed.
+  virtual bool searchesWholeBox() const { return false; }
 };
 
 /// Factory for the backend of @p type.
 std::unique_ptr<FootholdSolver> makeSolver(SolverType type);
+
+/// The NLopt backend with any gradient-based, box-constrained NLopt algorithm by its NLopt name
+/// ("LD_LBFGS" is SolverType::kLbfgs; the benchmark compares "LD_SLSQP", "LD_MMA", "LD_CCSAQ").
+/// Throws std::invalid_argument for an unknown name.
+std::unique_ptr<FootholdSolver> makeNloptSolver(const std::string& algorithm);
 
 /**
  * @brief Solves Eq. 9 for one swing group with the configured solver.
@@ -192,8 +195,11 @@ std::unique_ptr<FootholdSolver> makeSolver(SolverType type);
  */
 class FootholdOptimizer {
  public:
-  /// @throws std::invalid_argument if @p config is invalid.
+  /// @throws hexapod_description::ParameterError if @p config is invalid.
   explicit FootholdOptimizer(const FootholdOptimizerConfig& config);
+  /// Runs @p solver instead of config.solver, with the same guarantees and seeding (the benchmark's
+  /// comparisons, the tests' oracle). @throws hexapod_description::ParameterError if @p config is invalid.
+  FootholdOptimizer(const FootholdOptimizerConfig& config, std::unique_ptr<FootholdSolver> solver);
   ~FootholdOptimizer();
 
   /**
@@ -209,9 +215,8 @@ class FootholdOptimizer {
 
  private:
   FootholdOptimizerConfig config_;
-  FootholdOptimizerConfig seed_config_;  // config_ with grid_step = seed step
   std::unique_ptr<FootholdSolver> solver_;
-  std::unique_ptr<detail::GridSolver> seed_solver_;  // lattice search for the global seed (null if disabled)
+  std::unique_ptr<LatticeSearch> seed_solver_;  // lattice search for the global seed (null if disabled)
   std::vector<Eigen::VectorXd> seeds_;
 };
 

@@ -16,13 +16,18 @@
  */
 #pragma once
 
-#include "hexapod_planner/grid_layer.h"
+#include <hexapod_description/grid.h>
 
 #include <Eigen/Core>
 
+#include <string>
 #include <vector>
 
 namespace hexapod_planner {
+
+// The stack's one grid type (hexapod_description/grid.h): the planner's edge and elevation layers.
+using hexapod_description::GridGeometry;
+using hexapod_description::GridLayer;
 
 /// Parameters of the NDCI costmap.
 struct NdciConfig {
@@ -36,8 +41,9 @@ struct NdciConfig {
   /// Default 0.12 m: as costly as the paper's strip edge (0.12 m step), so unknown never reads as safe.
   double unknown_cost = 0.12;
 
-  /// Throws std::invalid_argument naming the parameter, its value and the allowed range.
-  void validate() const;
+  /// Throws hexapod_description::ParameterError naming the parameter (`prefix` + field name), its value
+  /// and the allowed range.
+  void validate(const std::string& prefix = "") const;
 };
 
 /**
@@ -50,7 +56,7 @@ struct NdciConfig {
  */
 class NdciCostmap {
  public:
-  /// @throws std::invalid_argument if @p config or the layer geometry is invalid.
+  /// @throws hexapod_description::ParameterError if @p config or the layer geometry is invalid.
   NdciCostmap(const GridLayer& edge, const NdciConfig& config);
 
   /**

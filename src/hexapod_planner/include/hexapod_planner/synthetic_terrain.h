@@ -5,9 +5,10 @@
  */
 #pragma once
 
-#include "hexapod_planner/grid_layer.h"
+#include "hexapod_planner/ndci_costmap.h"
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 namespace hexapod_planner {
@@ -40,5 +41,14 @@ GridLayer edgeMapFromElevation(const GridLayer& elevation);
  * @param max_yaw strips are rotated by a uniform yaw in [-max_yaw, max_yaw] [rad]
  */
 std::vector<TerrainBox> makeStrips(const GridGeometry& geometry, std::uint32_t seed, double max_yaw = 0.25);
+
+/// Nominal tripod footholds (the launch convention's stance: foot 0.24 m from the hip along the leg's
+/// mounting direction, z = 0) for a body at @p body [m] with yaw @p yaw [rad]; group 0 = legs {0, 2, 4},
+/// 1 = {1, 3, 5}. The benchmark's and the tests' requests.
+std::vector<Eigen::Vector3d> tripodFootholds(const Eigen::Vector2d& body, double yaw, int group);
+
+/// A random tripod (tripodFootholds at a uniform body position in @p g, yaw in [-0.3, 0.3] rad, random
+/// group) with every foot's box (+- @p margin [m]) inside the map.
+std::vector<Eigen::Vector3d> randomTripod(const GridGeometry& g, std::mt19937& rng, double margin);
 
 }  // namespace hexapod_planner

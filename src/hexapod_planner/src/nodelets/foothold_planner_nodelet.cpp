@@ -1,12 +1,14 @@
 // FootholdPlannerNodelet: thin ROS layer over the planner core. Keeps the latest /elevation_map
 // (ConstPtr) with its NDCI costmap, answers each /foothold_request with a /foothold_plan (Eq. 9-11
 // against the latest map), and publishes rviz views (/planner/costmap, /planner/footholds) only when
-// someone listens.
+// someone listens. Reports plans served, status counts and solve times on /diagnostics
+// (diagnostic_updater).
 #include "hexapod_planner/foothold_optimizer.h"
 #include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/ros/conversions.h"
 #include "hexapod_planner/ros/params.h"
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
 #include <hexapod_msgs/FootholdRequest.h>
@@ -17,9 +19,11 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <string>
 
 namespace hexapod_planner {
 
@@ -39,9 +43,13 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
       params_ = ros_layer::loadPlannerParams(pnh);
       optimizer_ = std::make_unique<FootholdOptimizer>(params_.optimizer);
     } catch (const std::exception& e) {
-      NODELET_FATAL("%s", e.what());
+      NODELET_ERROR("%s", e.what());  // the nodelet loader swallows exceptions thrown in onInit
       throw;
     }
+    diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    diagnostics_->setHardwareID("none");
+    diagnostics_->add("foothold planner", this, &FootholdPlannerNodelet::diagnose);
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     plan_pub_ = nh.advertise<hexapod_msgs::FootholdPlan>("foothold_plan", 10);
     costmap_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("planner/costmap", 1, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("planner/footholds", 1);
@@ -57,8 +65,9 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
     auto state = std::make_shared<MapState>();
     try {
       state->msg = msg;
-      state->elevation = ros_layer::layerFromMsg(*msg, msg->elevation, "elevation");
-      state->costmap = std::make_unique<NdciCostmap>(ros_layer::layerFromMsg(*msg, msg->edge, "edge"), params_.ndci);
+      ros_layer::MapLayers layers = ros_layer::layersFromMsg(*msg);
+      state->costmap = std::make_unique<NdciCostmap>(layers.edge, params_.ndci);
+      state->elevation = std::move(layers.elevation);
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "ignoring elevation map: %s", e.what());
       return;
@@ -103,11 +112,40 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
         plan = ros_layer::planFromResult(*request, result);
       }
     }
+    record(plan);
     if (plan.status != hexapod_msgs::FootholdPlan::STATUS_OK && plan.status != hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS) {
       NODELET_WARN_THROTTLE(2.0, "step %u: %s (preplanned footholds used)", plan.step_id, plan.status_text.c_str());
     }
     plan_pub_.publish(plan);
     if (marker_pub_.getNumSubscribers() > 0) publishMarkers(plan, map.get());
+  }
+
+  /// Counts a served plan for /diagnostics.
+  void record(const hexapod_msgs::FootholdPlan& plan) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++plans_served_;
+    if (plan.status < status_counts_.size()) ++status_counts_[plan.status];
+    if (plan.status == hexapod_msgs::FootholdPlan::STATUS_OK || plan.status == hexapod_msgs::FootholdPlan::STATUS_MAX_ITERATIONS) {
+      ++solves_;
+      solve_time_sum_ += plan.solve_time;
+      solve_time_max_ = std::max(solve_time_max_, plan.solve_time);
+    }
+  }
+
+  /// /diagnostics: plans served, per-status counts, mean and max solve time; WARN while there is no map.
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    const bool have_map = static_cast<bool>(latestMap());
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    static const char* const kStatusNames[] = {"ok", "max_iterations", "no_map", "solver_failed", "out_of_map"};
+    if (have_map)
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK, "planning");
+    else
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no elevation map received");
+    status.add("solver", toString(params_.optimizer.solver));
+    status.add("plans served", plans_served_);
+    for (std::size_t k = 0; k < status_counts_.size(); ++k) status.add(std::string("status ") + kStatusNames[k], status_counts_[k]);
+    status.add("mean solve time [us]", solves_ ? 1e6 * solve_time_sum_ / solves_ : 0.0);
+    status.add("max solve time [us]", 1e6 * solve_time_max_);
   }
 
   /// The NDCI costmap sampled at the map's cell centres, J / costmap_scale as occupancy 0..100.
@@ -174,7 +212,12 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
 
   ros_layer::PlannerParams params_;
   std::unique_ptr<FootholdOptimizer> optimizer_;
-  std::mutex map_mutex_, solve_mutex_;
+  std::mutex map_mutex_, solve_mutex_, stats_mutex_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer diagnostics_timer_;
+  unsigned long plans_served_ = 0, solves_ = 0;
+  std::array<unsigned long, 5> status_counts_{};  // indexed by FootholdPlan::STATUS_*
+  double solve_time_sum_ = 0.0, solve_time_max_ = 0.0;  // [s] over the OK / MAX_ITERATIONS plans
   std::shared_ptr<const MapState> map_;
   ros::Publisher plan_pub_, costmap_pub_, marker_pub_;
   ros::Subscriber map_sub_, request_sub_;

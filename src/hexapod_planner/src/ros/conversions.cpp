@@ -1,37 +1,25 @@
 #include "hexapod_planner/ros/conversions.h"
 
-#include <sstream>
+#include <hexapod_description/ros/grid_conversions.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace hexapod_planner {
 namespace ros_layer {
 
-GridGeometry geometryFromMsg(const hexapod_msgs::ElevationMap& map) {
-  GridGeometry g;
-  g.resolution = map.resolution;
-  g.origin = {map.origin.x, map.origin.y};
-  g.rows = static_cast<int>(map.rows);
-  g.cols = static_cast<int>(map.cols);
-  g.validate();
-  return g;
-}
-
-GridLayer layerFromMsg(const hexapod_msgs::ElevationMap& map, const std::vector<float>& layer,
-                       const char* layer_name) {
-  const GridGeometry g = geometryFromMsg(map);
-  if (layer.size() != static_cast<std::size_t>(g.rows) * g.cols) {
-    std::ostringstream s;
-    s << "ElevationMap layer '" << layer_name << "' has " << layer.size() << " values, expected rows*cols = "
-      << static_cast<std::size_t>(g.rows) * g.cols;
-    throw std::invalid_argument(s.str());
-  }
-  return GridLayer(g, layer);
+MapLayers layersFromMsg(const hexapod_msgs::ElevationMap& map) {
+  hexapod_description::TerrainGrid grid;
+  std::string error;
+  if (!hexapod_description::fromMessage(map, grid, &error)) throw std::invalid_argument("ElevationMap: " + error);
+  return {GridLayer(grid.geometry, std::move(grid.elevation)), GridLayer(grid.geometry, std::move(grid.edge))};
 }
 
 std::vector<Eigen::Vector3d> preplannedFromMsg(const hexapod_msgs::FootholdRequest& request) {
-  std::vector<Eigen::Vector3d> feet;
-  feet.reserve(request.preplanned.size());
-  for (const geometry_msgs::Point& p : request.preplanned) feet.emplace_back(p.x, p.y, p.z);
+  std::vector<Eigen::Vector3d> feet(request.preplanned.size());
+  for (std::size_t i = 0; i < feet.size(); ++i) tf2::fromMsg(request.preplanned[i], feet[i]);
   return feet;
 }
 
@@ -50,12 +38,8 @@ hexapod_msgs::FootholdPlan echo(const hexapod_msgs::FootholdRequest& request) {
 
 hexapod_msgs::FootholdPlan planFromResult(const hexapod_msgs::FootholdRequest& request, const FootholdResult& result) {
   hexapod_msgs::FootholdPlan plan = echo(request);
-  plan.footholds.resize(result.footholds.size());
-  for (std::size_t i = 0; i < result.footholds.size(); ++i) {
-    plan.footholds[i].x = result.footholds[i].x();
-    plan.footholds[i].y = result.footholds[i].y();
-    plan.footholds[i].z = result.footholds[i].z();
-  }
+  plan.footholds.reserve(result.footholds.size());
+  for (const Eigen::Vector3d& p : result.footholds) plan.footholds.push_back(tf2::toMsg(p));
   plan.cost_before = result.cost_before;
   plan.cost_after = result.cost_after;
   plan.status = static_cast<std::uint8_t>(result.status);

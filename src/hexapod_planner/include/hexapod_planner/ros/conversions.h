@@ -1,11 +1,12 @@
 /**
  * @file conversions.h
- * @brief Message <-> core conversions for the planner (ElevationMap -> GridLayer, result -> FootholdPlan).
+ * @brief Message <-> core conversions for the planner (ElevationMap -> GridLayers through
+ *        hexapod_description's one grid conversion, request -> footholds, result -> FootholdPlan).
  */
 #pragma once
 
 #include "hexapod_planner/foothold_optimizer.h"
-#include "hexapod_planner/grid_layer.h"
+#include "hexapod_planner/ndci_costmap.h"
 
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
@@ -23,13 +24,15 @@ static_assert(static_cast<int>(FootholdStatus::kNoMap) == hexapod_msgs::Foothold
 static_assert(static_cast<int>(FootholdStatus::kSolverFailed) == hexapod_msgs::FootholdPlan::STATUS_SOLVER_FAILED, "status codes");
 static_assert(static_cast<int>(FootholdStatus::kOutOfMap) == hexapod_msgs::FootholdPlan::STATUS_OUT_OF_MAP, "status codes");
 
-/// Geometry of an ElevationMap; throws std::invalid_argument if it is not a valid grid.
-GridGeometry geometryFromMsg(const hexapod_msgs::ElevationMap& map);
+/// The two layers of an ElevationMap the planner uses, on the map's geometry.
+struct MapLayers {
+  GridLayer elevation;  ///< terrain height [m] (footholds' z), NaN unknown
+  GridLayer edge;       ///< height difference [m] (the NDCI costmap's input), NaN unknown; all unknown if the .msg has none
+};
 
-/// One layer of @p map ("elevation" or "edge") as a GridLayer (copied, row-major as in the .msg).
-/// Throws std::invalid_argument if the layer's size is not rows * cols.
-GridLayer layerFromMsg(const hexapod_msgs::ElevationMap& map, const std::vector<float>& layer,
-                       const char* layer_name);
+/// @p map read with hexapod_description::fromMessage (the stack's one message <-> grid conversion).
+/// Throws std::invalid_argument with hexapod_description::checkMessage's reason if it is not a valid grid.
+MapLayers layersFromMsg(const hexapod_msgs::ElevationMap& map);
 
 /// The request's preplanned footholds p_pre,i.
 std::vector<Eigen::Vector3d> preplannedFromMsg(const hexapod_msgs::FootholdRequest& request);

@@ -1,20 +1,22 @@
 /**
  * @file params.h
  * @brief The one place where the planner's ROS parameters are read (private namespace of the nodelet,
- *        defaults in config/planner.yaml) and validated at start-up.
+ *        defaults in config/planner.yaml) and validated at start-up, through hexapod_description's
+ *        ros_params / validation helpers.
  *
- * Parameter names equal the Config field names, so a validation error ("<name> = <value> is outside the
- * allowed range <range>") names the ROS parameter.
+ * Parameter names equal the Config field names, and a bad value throws hexapod_description::ParameterError
+ * naming the resolved parameter, its value and the allowed range
+ * ("/foothold_planner/max_adjustment = -0.2 is out of range: allowed (0, 0.5] m").
  */
 #pragma once
 
 #include "hexapod_planner/foothold_optimizer.h"
 #include "hexapod_planner/ndci_costmap.h"
 
+#include <hexapod_description/ros/param_reader.h>
+
 #include <ros/node_handle.h>
 
-#include <sstream>
-#include <stdexcept>
 #include <string>
 
 namespace hexapod_planner {
@@ -29,24 +31,11 @@ struct PlannerParams {
   double edge_marker_threshold = 0.02;  ///< [m] J above which a marker is drawn red ("on an edge"); [0, 10]
 };
 
-namespace detail {
-template <typename T>
-T read(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
-  T value = fallback;
-  nh.param<T>(name, value, fallback);
-  return value;
-}
-inline void check(bool ok, const std::string& name, double value, const char* range) {
-  if (ok) return;
-  std::ostringstream s;
-  s << "hexapod_planner: parameter " << name << " = " << value << " is outside the allowed range " << range;
-  throw std::invalid_argument(s.str());
-}
-}  // namespace detail
-
-/// Reads and validates all parameters from @p pnh. Throws std::invalid_argument naming the parameter.
+/// Reads and validates all parameters from @p pnh. Throws hexapod_description::ParameterError naming the
+/// parameter.
 inline PlannerParams loadPlannerParams(const ros::NodeHandle& pnh) {
-  using detail::read;
+  namespace rp = hexapod_description::ros_params;
+  using rp::read;
   PlannerParams p;
   const double sigma = read(pnh, "sigma_cells", p.ndci.sigma_x_cells);
   p.ndci.sigma_x_cells = read(pnh, "sigma_x_cells", sigma);
@@ -57,29 +46,26 @@ inline PlannerParams loadPlannerParams(const ros::NodeHandle& pnh) {
   o.beta = read(pnh, "beta", o.beta);
   o.gamma = read(pnh, "gamma", o.gamma);
   o.max_adjustment = read(pnh, "max_adjustment", o.max_adjustment);
-  o.solver = solverFromString(read(pnh, "solver", toString(o.solver)));  // throws naming the value
+  // The two production solvers: lbfgs (default) and lm (docs/planner.md gives each one's role).
+  o.solver = solverFromString(rp::readChoice(pnh, "solver", toString(o.solver), {"lbfgs", "lm"}));
   o.max_iterations = read(pnh, "max_iterations", o.max_iterations);
   o.max_time = read(pnh, "max_time", o.max_time);
   o.x_tolerance = read(pnh, "x_tolerance", o.x_tolerance);
   o.f_tolerance = read(pnh, "f_tolerance", o.f_tolerance);
   o.gradient_tolerance = read(pnh, "gradient_tolerance", o.gradient_tolerance);
-  o.grid_step = read(pnh, "grid_step", o.grid_step);
   o.seed_step = read(pnh, "seed_step", o.seed_step);
   o.seed_candidates = read(pnh, "seed_candidates", o.seed_candidates);
   o.seed_margin = read(pnh, "seed_margin", o.seed_margin);
   o.seed_separation = read(pnh, "seed_separation", o.seed_separation);
   o.lm_residual_offset = read(pnh, "lm_residual_offset", o.lm_residual_offset);
   o.lbfgs_memory = read(pnh, "lbfgs_memory", o.lbfgs_memory);
-  p.map_timeout = read(pnh, "map_timeout", p.map_timeout);
-  p.costmap_scale = read(pnh, "costmap_scale", p.costmap_scale);
-  p.edge_marker_threshold = read(pnh, "edge_marker_threshold", p.edge_marker_threshold);
 
-  p.ndci.validate();
-  o.validate();
-  detail::check(p.map_timeout > 0.0 && p.map_timeout <= 3600.0, "map_timeout", p.map_timeout, "(0, 3600] s");
-  detail::check(p.costmap_scale > 0.0 && p.costmap_scale <= 10.0, "costmap_scale", p.costmap_scale, "(0, 10] m");
-  detail::check(p.edge_marker_threshold >= 0.0 && p.edge_marker_threshold <= 10.0, "edge_marker_threshold",
-                p.edge_marker_threshold, "[0, 10] m");
+  const std::string prefix = rp::fullName(pnh, "") + "/";  // errors name the resolved parameter
+  p.ndci.validate(prefix);
+  o.validate(prefix);
+  p.map_timeout = rp::readInRangeOpenLow(pnh, "map_timeout", p.map_timeout, 0.0, 3600.0, "s");
+  p.costmap_scale = rp::readInRangeOpenLow(pnh, "costmap_scale", p.costmap_scale, 0.0, 10.0, "m");
+  p.edge_marker_threshold = rp::readInRange(pnh, "edge_marker_threshold", p.edge_marker_threshold, 0.0, 10.0, "m");
   return p;
 }
 
