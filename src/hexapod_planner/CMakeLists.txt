@@ -9,16 +9,16 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs diagnostic_updater tf2_eigen
-  roscpp nodelet pluginlib)
+  hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs diagnostic_msgs diagnostic_updater
+  tf2_eigen roscpp nodelet pluginlib)
 find_package(Eigen3 REQUIRED)
 find_package(NLopt REQUIRED)  # Debian libnlopt-cxx-dev: imported target NLopt::nlopt_cxx
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs diagnostic_updater
-    tf2_eigen roscpp nodelet pluginlib
+  CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs nav_msgs visualization_msgs diagnostic_msgs
+    diagnostic_updater tf2_eigen roscpp nodelet pluginlib
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------- ROS-free core (Eigen, NLopt, hexapod_description's grid)

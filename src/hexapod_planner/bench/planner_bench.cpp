@@ -1,4 +1,4 @@
-// Benchmark of the planner core (issue 3): NDCI query time, one full solve per solver, the lattice
+// Benchmark of the planner core: NDCI query time, one full solve per solver, the lattice
 // search baseline at map resolution and at 1 cm, objective gaps against the best found by any method,
 // and the fraction of nominal feet on an edge before/after. Own timing loop (steady_clock), prints
 // percentiles as `BENCH <name> key=value ...` lines for `make bench`.

@@ -144,7 +144,7 @@ TEST(NdciCostmap, MatchesNaiveNormalisedEq1) {
 
 TEST(NdciCostmap, OneCellKernelIsSinSquaredInterpolation) {
   // With sigma = one cell, along x between the centres of cells i and i+1 (equal along y):
-  // J = d0 + (d1 - d0) sin^2(pi t / 2), t in [0, 1] (issue 3's closed form; zero slope at centres).
+  // J = d0 + (d1 - d0) sin^2(pi t / 2), t in [0, 1] (closed form; zero slope at centres).
   GridGeometry g = smallGeometry();
   GridLayer layer(g, 0.0f);
   for (int i = 0; i < g.rows; ++i)

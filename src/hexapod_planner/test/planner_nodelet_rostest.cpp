@@ -10,6 +10,7 @@
 
 #include <hexapod_description/ros/grid_conversions.h>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
@@ -228,6 +229,50 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   ASSERT_TRUE(stale);
   EXPECT_EQ(stale->status, hexapod_msgs::FootholdPlan::STATUS_NO_MAP) << stale->status_text;
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(stale->footholds[i].x, late.preplanned[i].x);
+}
+
+// Runs after the tests above: the planner has a map and has served plans.
+TEST_F(PlannerNodeletTest, DiagnosticsReportPlansServedAndStatusCounts) {
+  diagnostic_msgs::DiagnosticStatus found;
+  bool have = false;
+  std::mutex m;
+  ros::Subscriber sub = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        for (const auto& status : array->status) {
+          if (status.name.find("foothold planner") == std::string::npos) continue;
+          std::lock_guard<std::mutex> lock(m);
+          found = status;
+          have = true;
+        }
+      });
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      if (have) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_TRUE(have) << "no foothold planner status on /diagnostics";
+  EXPECT_EQ(found.level, diagnostic_msgs::DiagnosticStatus::OK) << found.message;  // a map is there
+  auto value = [&](const std::string& key) {
+    for (const auto& kv : found.values)
+      if (kv.key == key) return std::stod(kv.value);
+    ADD_FAILURE() << "no key '" << key << "'";
+    return -1.0;
+  };
+  std::size_t ok = 0, no_map = 0;  // over every test before this one (one nodelet for the whole file)
+  for (const auto& kv : found.values) {
+    if (kv.key == "status ok") ok = static_cast<std::size_t>(std::stod(kv.value));
+    if (kv.key == "status no_map") no_map = static_cast<std::size_t>(std::stod(kv.value));
+  }
+  // The tests above got an OK plan and two NO_MAP plans (before the map, stale map), at least once each.
+  EXPECT_GE(ok, 1u);
+  EXPECT_GE(no_map, 2u);
+  EXPECT_GE(value("plans served"), double(ok + no_map));
+  EXPECT_GT(value("mean solve time [us]"), 0.0);
+  EXPECT_GE(value("max solve time [us]"), value("mean solve time [us]"));
 }
 
 TEST(PlannerParams, ValidationNamesParameterValueAndRange) {

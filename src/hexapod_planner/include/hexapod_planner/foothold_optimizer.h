@@ -56,7 +56,7 @@ struct FootholdOptimizerConfig {
   double alpha = 1.0;   ///< weight of the terrain cost sum_i J(h_i) in Eq. 9 [-], allowed (0, 1e3]
   double beta = 5.0;    ///< weight of D (distance to h_pre) in Eq. 10 [1/m], allowed (0, 1e4]
   double gamma = 2.0;   ///< weight of Q (group moves together) in Eq. 10 [1/m], allowed [0, 1e4]
-  double max_adjustment = 0.06;  ///< dh_lim of Eq. 9 per axis [m], allowed (0, 0.5]; 0.03 m proved too tight
+  double max_adjustment = 0.06;  ///< dh_lim of Eq. 9 per axis [m], allowed (0, 0.5]; 0.03 m is too tight for a 0.12 m strip edge
   SolverType solver = SolverType::kLbfgs;  ///< chosen from the benchmark (docs/planner.md)
   int max_iterations = 200;  ///< objective evaluations (NLopt) / iterations (LM), allowed [1, 100000]
   double max_time = 0.005;   ///< wall-time limit of one solve [s], allowed (0, 10]

@@ -33,7 +33,7 @@ using hexapod_description::GridLayer;
 struct NdciConfig {
   /// Smoothing factor sigma_x of Eq. 1 in cells; the kernel's support (the paper's m) is |x - x_ij| <
   /// sigma_x. Allowed [1, 10]. Default 2: with 1 cell the gradient vanishes at every cell centre (terraces
-  /// that stall gradient solvers on 9-17 % of problems, issue 3); 2 cells removed that.
+  /// that stall gradient solvers; docs/planner.md section 1); 2 cells has none.
   double sigma_x_cells = 2.0;
   /// Smoothing factor sigma_y of Eq. 1 in cells, allowed [1, 10], default 2 (see sigma_x_cells).
   double sigma_y_cells = 2.0;
