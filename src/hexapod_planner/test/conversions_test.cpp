@@ -46,6 +46,15 @@ TEST(Conversions, RejectsInconsistentMaps) {
   EXPECT_THROW(ros_layer::layersFromMsg(m), std::invalid_argument);
 }
 
+TEST(Conversions, MapWithoutEdgeLayerReadsAsUnknownEdges) {
+  hexapod_msgs::ElevationMap m = smallMap();
+  m.edge.clear();
+  const ros_layer::MapLayers layers = ros_layer::layersFromMsg(m);
+  ASSERT_EQ(layers.edge.data().size(), 6u);
+  for (float v : layers.edge.data()) EXPECT_TRUE(std::isnan(v));
+  EXPECT_EQ(layers.elevation.at(1, 1), 3.f);
+}
+
 TEST(Conversions, PlanEchoesTheRequest) {
   hexapod_msgs::FootholdRequest req;
   req.header.stamp = ros::Time(12.5);

@@ -289,6 +289,14 @@ TEST(PlannerParams, ValidationNamesParameterValueAndRange) {
   bad.setParam("max_adjustment", 0.05);
   bad.setParam("solver", std::string("newton"));
   EXPECT_THROW(ros_layer::loadPlannerParams(bad), hexapod_description::ParameterError);
+  bad.setParam("solver", std::string("grid"));  // the grid search is the tests' oracle, not a production solver
+  try {
+    ros_layer::loadPlannerParams(bad);
+    FAIL() << "no exception";
+  } catch (const hexapod_description::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("{lbfgs, lm}"), std::string::npos) << e.what();
+  }
   bad.setParam("solver", std::string("lm"));
   bad.setParam("map_timeout", 0.0);
   try {
