@@ -8,6 +8,9 @@
 #include "hexapod_planner/ros/params.h"
 #include "hexapod_planner/synthetic_terrain.h"
 
+#include <hexapod_description/ros/grid_conversions.h>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
@@ -85,16 +88,14 @@ class PlannerNodeletTest : public ::testing::Test {
     box.width = 2.0;
     const GridLayer elevation = makeBoxElevation(g, {box});
     const GridLayer edge = edgeMapFromElevation(elevation);
+    hexapod_description::TerrainGrid grid;
+    grid.geometry = g;
+    grid.elevation = elevation.data();
+    grid.edge = edge.data();
     hexapod_msgs::ElevationMap map;
+    hexapod_description::toMessage(grid, map);
     map.header.stamp = stamp;
     map.header.frame_id = "odom";
-    map.resolution = g.resolution;
-    map.rows = g.rows;
-    map.cols = g.cols;
-    map.origin.x = g.origin.x();
-    map.origin.y = g.origin.y();
-    map.elevation = elevation.data();
-    map.edge = edge.data();
     map.edge[5 * 50 + 7] = NAN;  // an unknown cell far from the feet
     return map;
   }
@@ -177,8 +178,9 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   EXPECT_LT(plan->cost_after, 0.2 * plan->cost_before);
 
   // The core library on the same input.
-  const GridLayer elevation = ros_layer::layerFromMsg(map, map.elevation, "elevation");
-  const NdciCostmap costmap(ros_layer::layerFromMsg(map, map.edge, "edge"), params.ndci);
+  const ros_layer::MapLayers layers = ros_layer::layersFromMsg(map);
+  const GridLayer& elevation = layers.elevation;
+  const NdciCostmap costmap(layers.edge, params.ndci);
   FootholdOptimizer optimizer(params.optimizer);
   const FootholdResult core = optimizer.solve(costmap, &elevation, ros_layer::preplannedFromMsg(request), request.max_adjustment);
   EXPECT_EQ(static_cast<int>(core.status), plan->status);
@@ -229,26 +231,78 @@ TEST_F(PlannerNodeletTest, MovesTheFootOffTheEdgeAndEqualsTheCoreLibrary) {
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(stale->footholds[i].x, late.preplanned[i].x);
 }
 
+// Runs after the tests above: the planner has a map and has served plans.
+TEST_F(PlannerNodeletTest, DiagnosticsReportPlansServedAndStatusCounts) {
+  diagnostic_msgs::DiagnosticStatus found;
+  bool have = false;
+  std::mutex m;
+  ros::Subscriber sub = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        for (const auto& status : array->status) {
+          if (status.name.find("foothold planner") == std::string::npos) continue;
+          std::lock_guard<std::mutex> lock(m);
+          found = status;
+          have = true;
+        }
+      });
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      if (have) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_TRUE(have) << "no foothold planner status on /diagnostics";
+  EXPECT_EQ(found.level, diagnostic_msgs::DiagnosticStatus::OK) << found.message;  // a map is there
+  auto value = [&](const std::string& key) {
+    for (const auto& kv : found.values)
+      if (kv.key == key) return std::stod(kv.value);
+    ADD_FAILURE() << "no key '" << key << "'";
+    return -1.0;
+  };
+  std::size_t ok = 0, no_map = 0;  // over every test before this one (one nodelet for the whole file)
+  for (const auto& kv : found.values) {
+    if (kv.key == "status ok") ok = static_cast<std::size_t>(std::stod(kv.value));
+    if (kv.key == "status no_map") no_map = static_cast<std::size_t>(std::stod(kv.value));
+  }
+  // The tests above got an OK plan and two NO_MAP plans (before the map, stale map), at least once each.
+  EXPECT_GE(ok, 1u);
+  EXPECT_GE(no_map, 2u);
+  EXPECT_GE(value("plans served"), double(ok + no_map));
+  EXPECT_GT(value("mean solve time [us]"), 0.0);
+  EXPECT_GE(value("max solve time [us]"), value("mean solve time [us]"));
+}
+
 TEST(PlannerParams, ValidationNamesParameterValueAndRange) {
   ros::NodeHandle bad("/bad_planner_params");
   bad.setParam("max_adjustment", -0.25);
   try {
     ros_layer::loadPlannerParams(bad);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const hexapod_description::ParameterError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("max_adjustment"), std::string::npos) << what;
     EXPECT_NE(what.find("-0.25"), std::string::npos) << what;
   }
   bad.setParam("max_adjustment", 0.05);
   bad.setParam("solver", std::string("newton"));
-  EXPECT_THROW(ros_layer::loadPlannerParams(bad), std::invalid_argument);
+  EXPECT_THROW(ros_layer::loadPlannerParams(bad), hexapod_description::ParameterError);
+  bad.setParam("solver", std::string("grid"));  // the grid search is the tests' oracle, not a production solver
+  try {
+    ros_layer::loadPlannerParams(bad);
+    FAIL() << "no exception";
+  } catch (const hexapod_description::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("{lbfgs, lm}"), std::string::npos) << e.what();
+  }
   bad.setParam("solver", std::string("lm"));
   bad.setParam("map_timeout", 0.0);
   try {
     ros_layer::loadPlannerParams(bad);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const hexapod_description::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("map_timeout"), std::string::npos) << e.what();
   }
   bad.setParam("map_timeout", 2.0);
