@@ -27,10 +27,9 @@ install(PROGRAMS scripts/snapshot.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATIO
 
 if(CATKIN_ENABLE_TESTING)
   # Every #include of another package is declared in the including package's package.xml.
+  # catkin's run_tests.py runs each COMMAND element as one shell command line, so this is one string.
   catkin_run_tests_target(check package_deps check-package_deps.xml
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_package_deps.py ${CMAKE_CURRENT_SOURCE_DIR}/..
-      --xunit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check-package_deps.xml
-      --doc ${CMAKE_CURRENT_SOURCE_DIR}/../../docs/architecture.md)
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_package_deps.py ${CMAKE_CURRENT_SOURCE_DIR}/.. --xunit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check-package_deps.xml --doc ${CMAKE_CURRENT_SOURCE_DIR}/../../docs/architecture.md")
   find_package(rostest REQUIRED)
   catkin_add_gtest(launch_configs_walk_metrics_test test/walk_metrics_test.cpp)
   target_link_libraries(launch_configs_walk_metrics_test ${catkin_LIBRARIES} gtest_main)
