@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS hexapod_msgs std_msgs geometry_msgs hexapod_description
-  roscpp nodelet pluginlib rosgraph_msgs sensor_msgs nav_msgs visualization_msgs tf2_ros)
+  roscpp nodelet pluginlib rosgraph_msgs sensor_msgs nav_msgs visualization_msgs tf2_ros tf2_eigen)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)

@@ -18,6 +18,7 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
   <depend>hexapod_description</depend>
   <depend>eigen</depend>
   <depend>urdfdom</depend>

@@ -113,7 +113,7 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   const hexapod_sim::Terrain terrain = makeTerrain(s);
   hexapod_sim::SimConfig sc;
   const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
-  sc.spawn_q = hexapod_sim::nominalStanceJointPositions(robot, s.controller.nominal_reach, depth);
+  sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
   sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
   hexapod_sim::Simulator sim(robot, terrain, sc);
   Controller ctrl(robot, s.controller);

@@ -1,8 +1,12 @@
 // Benchmarks of the simulator core (no ROS): physics step time standing and walking (a scripted
 // tripod leg motion) on each shipped terrain, and depth-camera frame time at three resolutions.
 // Prints `BENCH sim.physics.<terrain>[.walking] median_us= p99_us= rtf=` and
-// `BENCH sim.camera.<W>x<H>[.bullet] median_ms= p99_ms=`.
+// `BENCH sim.camera.<W>x<H>[.bullet] median_ms= p99_ms=`: the production Embree camera (with its sensor
+// model), and `.bullet` the tests' Bullet rayTest oracle (the ray cast alone) that it is chosen over.
+#include "../test/bullet_ray_camera.h"
+
 #include <hexapod_description/robot_description.h>
+#include <hexapod_description/statistics.h>
 #include <hexapod_sim/depth_camera.h>
 #include <hexapod_sim/simulator.h>
 
@@ -15,15 +19,11 @@
 
 using namespace hexapod_sim;
 using Clock = std::chrono::steady_clock;
+using hexapod_description::percentile;
 
 namespace {
 
 const std::string kDir = HEXAPOD_SIM_DIR;
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
-}
 
 std::string path(const std::string& rel) {
   // installed layout first (share/hexapod_sim), then the source tree
@@ -32,7 +32,7 @@ std::string path(const std::string& rel) {
 
 void physics(const hexapod_description::RobotDescription& desc, const std::string& terrain, bool walking) {
   SimConfig cfg;
-  cfg.spawn_q = nominalStanceJointPositions(desc);
+  cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
   cfg.spawn_position.z() = 0.27;
   Simulator sim(desc, loadTerrainFile(path("config/terrains/" + terrain + ".yaml")), cfg);
   JointCommandData cmd = JointCommandData::hold(cfg.spawn_q, 200.0, 4.0);
@@ -67,15 +67,15 @@ void physics(const hexapod_description::RobotDescription& desc, const std::strin
   std::fflush(stdout);
 }
 
-void camera(const hexapod_description::RobotDescription& desc, int w, int h, CameraConfig::Backend backend,
-            const std::string& terrain, int frames) {
+/// Frame time of the Embree camera, or with `bullet_oracle` of the Bullet rayTest oracle.
+void camera(const hexapod_description::RobotDescription& desc, int w, int h, bool bullet_oracle, const std::string& terrain,
+            int frames) {
   SimConfig cfg;
-  cfg.spawn_q = nominalStanceJointPositions(desc);
+  cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
   Simulator sim(desc, loadTerrainFile(path("config/terrains/" + terrain + ".yaml")), cfg);
   CameraConfig cc;
   cc.width = w;
   cc.height = h;
-  cc.backend = backend;
   cc.noise_sigma0 = 0.001;
   cc.noise_sigma_quadratic = 0.002;
   DepthCamera cam(cc);
@@ -84,12 +84,12 @@ void camera(const hexapod_description::RobotDescription& desc, int w, int h, Cam
   for (int k = 0; k < frames; ++k) {
     for (int s = 0; s < 33; ++s) sim.step();  // robot moves between frames (settling)
     const auto t0 = Clock::now();
-    const DepthFrame f = cam.render(sim);
+    const DepthFrame f = bullet_oracle ? hexapod_sim_test::renderWithBulletRayTest(sim, cc) : cam.render(sim);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     if (f.points.empty()) std::fprintf(stderr, "empty frame\n");
   }
   std::printf("BENCH sim.camera.%dx%d%s median_ms=%.3f p99_ms=%.3f terrain=%s cpu_at_30hz_pct=%.1f\n", w, h,
-              backend == CameraConfig::kBullet ? ".bullet" : "", percentile(ms, 0.5), percentile(ms, 0.99),
+              bullet_oracle ? ".bullet" : "", percentile(ms, 0.5), percentile(ms, 0.99),
               terrain.c_str(), 3.0 * percentile(ms, 0.5));
   std::fflush(stdout);
 }
@@ -105,7 +105,7 @@ int main() {
     physics(desc, t, true);
   }
   for (auto [w, h] : {std::pair{80, 60}, std::pair{160, 120}, std::pair{320, 240}})
-    camera(desc, w, h, CameraConfig::kEmbree, "strips", 60);
-  camera(desc, 160, 120, CameraConfig::kBullet, "strips", 10);
+    camera(desc, w, h, false, "strips", 60);
+  camera(desc, 160, 120, true, "strips", 10);
   return 0;
 }

@@ -55,5 +55,4 @@ camera:
   noise_sigma_quadratic: 0.002
   dropout_probability: 0.01
   see_robot: true            # the legs occlude the ground, as on the real camera
-  backend: embree            # embree | bullet (btCollisionWorld::rayTest, ~5x slower)
   seed: 1

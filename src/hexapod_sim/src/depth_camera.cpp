@@ -2,12 +2,27 @@
 
 #include "terrain_geometry.h"
 
+#include <hexapod_description/validation.h>
+
 #include <embree3/rtcore.h>
 
 #include <cmath>
 #include <limits>
 
 namespace hexapod_sim {
+
+void CameraConfig::validate() const {
+  namespace v = hexapod_description::validation;
+  v::requireNonEmpty("CameraConfig.optical_frame", optical_frame);
+  v::requireRange("CameraConfig.width", width, 1, 16384, "px");
+  v::requireRange("CameraConfig.height", height, 1, 16384, "px");
+  if (!(hfov > 0.0 && hfov < M_PI)) throw hexapod_description::ParameterError("CameraConfig.hfov", v::toText(hfov), "(0, pi) rad");
+  v::requireNonNegative("CameraConfig.min_range", min_range, "m");
+  v::requireOrdered("CameraConfig.min_range", min_range, "CameraConfig.max_range", max_range);
+  v::requireNonNegative("CameraConfig.noise_sigma0", noise_sigma0, "m");
+  v::requireNonNegative("CameraConfig.noise_sigma_quadratic", noise_sigma_quadratic, "1/m");
+  v::requireRange("CameraConfig.dropout_probability", dropout_probability, 0.0, 1.0);
+}
 
 PinholeIntrinsics PinholeIntrinsics::fromConfig(const CameraConfig& c) {
   PinholeIntrinsics k;
@@ -186,14 +201,10 @@ struct DepthCamera::Impl {
 };
 
 DepthCamera::DepthCamera(const CameraConfig& config) : impl_(std::make_unique<Impl>()), config_(config), rng_(config.seed) {
-  if (config_.width < 1 || config_.height < 1 || !(config_.hfov > 0 && config_.hfov < M_PI) ||
-      !(config_.max_range > config_.min_range) || config_.min_range < 0)
-    throw SimError("CameraConfig: need width, height >= 1, 0 < hfov < pi, 0 <= min_range < max_range");
-  if (config_.backend == CameraConfig::kEmbree) {
-    impl_->device = rtcNewDevice("threads=1");
-    if (!impl_->device) throw SimError("Embree: rtcNewDevice failed");
-    impl_->buildPrototypes();
-  }
+  config_.validate();
+  impl_->device = rtcNewDevice("threads=1");
+  if (!impl_->device) throw SimError("Embree: rtcNewDevice failed");
+  impl_->buildPrototypes();
 }
 
 DepthCamera::~DepthCamera() = default;
@@ -210,12 +221,9 @@ DepthFrame DepthCamera::render(const Simulator& sim) {
   f.depth.assign(static_cast<size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
   f.points.reserve(f.depth.size());
 
-  const bool embree = c.backend == CameraConfig::kEmbree;
-  if (embree) {
-    if (impl_->sim != &sim || impl_->terrain_version != sim.terrainVersion()) impl_->rebuild(sim, c.see_robot);
-    if (!impl_->instances.empty()) impl_->updateRobot(sim);
-    else rtcCommitScene(impl_->top);
-  }
+  if (impl_->sim != &sim || impl_->terrain_version != sim.terrainVersion()) impl_->rebuild(sim, c.see_robot);
+  if (!impl_->instances.empty()) impl_->updateRobot(sim);
+  else rtcCommitScene(impl_->top);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -224,39 +232,31 @@ DepthFrame DepthCamera::render(const Simulator& sim) {
   std::vector<float> row(c.width, nan);
   for (int v = 0; v < c.height; ++v) {
     const double yc = (v + 0.5 - k.cy) / k.fy;
-    // 1. cast the row: Embree in packets of 16 coherent rays, or one Bullet ray test per pixel
-    if (embree) {
-      for (int u0 = 0; u0 < c.width; u0 += 16) {
-        alignas(64) RTCRayHit16 rh;
-        alignas(64) int valid[16];
-        for (int i = 0; i < 16; ++i) {
-          const int u = u0 + i;
-          valid[i] = u < c.width ? -1 : 0;
-          const Eigen::Vector3d d = R * Eigen::Vector3d((std::min(u, c.width - 1) + 0.5 - k.cx) / k.fx, yc, 1.0);
-          rh.ray.org_x[i] = static_cast<float>(o.x());
-          rh.ray.org_y[i] = static_cast<float>(o.y());
-          rh.ray.org_z[i] = static_cast<float>(o.z());
-          rh.ray.dir_x[i] = static_cast<float>(d.x());
-          rh.ray.dir_y[i] = static_cast<float>(d.y());
-          rh.ray.dir_z[i] = static_cast<float>(d.z());
-          rh.ray.tnear[i] = static_cast<float>(c.min_range);
-          rh.ray.tfar[i] = static_cast<float>(c.max_range);
-          rh.ray.mask[i] = 0xffffffffu;
-          rh.ray.flags[i] = 0;
-          rh.ray.time[i] = 0.0f;
-          rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-        }
-        rtcIntersect16(valid, impl_->top, &ctx, &rh);
-        for (int i = 0; i < 16 && u0 + i < c.width; ++i)
-          row[u0 + i] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar[i] : nan;
+    // 1. cast the row in packets of 16 coherent rays
+    for (int u0 = 0; u0 < c.width; u0 += 16) {
+      alignas(64) RTCRayHit16 rh;
+      alignas(64) int valid[16];
+      for (int i = 0; i < 16; ++i) {
+        const int u = u0 + i;
+        valid[i] = u < c.width ? -1 : 0;
+        const Eigen::Vector3d d = R * Eigen::Vector3d((std::min(u, c.width - 1) + 0.5 - k.cx) / k.fx, yc, 1.0);
+        rh.ray.org_x[i] = static_cast<float>(o.x());
+        rh.ray.org_y[i] = static_cast<float>(o.y());
+        rh.ray.org_z[i] = static_cast<float>(o.z());
+        rh.ray.dir_x[i] = static_cast<float>(d.x());
+        rh.ray.dir_y[i] = static_cast<float>(d.y());
+        rh.ray.dir_z[i] = static_cast<float>(d.z());
+        rh.ray.tnear[i] = static_cast<float>(c.min_range);
+        rh.ray.tfar[i] = static_cast<float>(c.max_range);
+        rh.ray.mask[i] = 0xffffffffu;
+        rh.ray.flags[i] = 0;
+        rh.ray.time[i] = 0.0f;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
       }
-    } else {
-      for (int u = 0; u < c.width; ++u) {
-        const Eigen::Vector3d d = R * Eigen::Vector3d((u + 0.5 - k.cx) / k.fx, yc, 1.0);
-        const double fr = sim.rayTest(o + c.min_range * d, o + c.max_range * d, nullptr, c.see_robot);
-        row[u] = fr <= 1.0 ? static_cast<float>(c.min_range + fr * (c.max_range - c.min_range)) : nan;
-      }
+      rtcIntersect16(valid, impl_->top, &ctx, &rh);
+      for (int i = 0; i < 16 && u0 + i < c.width; ++i)
+        row[u0 + i] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar[i] : nan;
     }
     // 2. sensor model: dropouts, then Gaussian depth noise sigma(z) = sigma0 + sigma2 z^2
     for (int u = 0; u < c.width; ++u) {

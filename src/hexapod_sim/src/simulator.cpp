@@ -3,6 +3,7 @@
 #include "terrain_geometry.h"
 
 #include <hexapod_description/robot_description.h>
+#include <hexapod_description/validation.h>
 
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -448,8 +449,32 @@ void Simulator::Impl::buildTerrain(const Terrain& t, const SimConfig& cfg) {
 
 // ---------------------------------------------------------------------------------------------------
 
+void SimConfig::validate() const {
+  namespace v = hexapod_description::validation;
+  v::requirePositive("SimConfig.dt", dt, "s");
+  v::requireRange("SimConfig.substeps", substeps, 1, 1000);
+  v::requireNonNegative("SimConfig.foot_friction", foot_friction);
+  v::requireNonNegative("SimConfig.link_friction", link_friction);
+  v::requireNonNegative("SimConfig.ground_friction", ground_friction);
+  v::requireRange("SimConfig.restitution", restitution, 0.0, 1.0);
+  v::requireNonNegative("SimConfig.linear_damping", linear_damping);
+  v::requireNonNegative("SimConfig.angular_damping", angular_damping);
+  v::requireRange("SimConfig.solver_iterations", solver_iterations, 1, 100000);
+  v::requireNonNegative("SimConfig.solver_residual_threshold", solver_residual_threshold);
+  for (int k = 0; k < 3; ++k) v::requireFinite("SimConfig.spawn_position[" + std::to_string(k) + "]", spawn_position[k], "m");
+  v::requireFinite("SimConfig.spawn_yaw", spawn_yaw, "rad");
+  for (int k = 0; k < spawn_q.size(); ++k) v::requireFinite("SimConfig.spawn_q[" + std::to_string(k) + "]", spawn_q[k], "rad");
+  v::requireNonNegative("SimConfig.default_kp", default_kp, "N m/rad");
+  v::requireNonNegative("SimConfig.default_kd", default_kd, "N m s/rad");
+  v::requireNonNegative("SimConfig.max_kp", max_kp, "N m/rad");
+  v::requireNonNegative("SimConfig.max_kd", max_kd, "N m s/rad");
+  v::requirePositive("SimConfig.max_effort_factor", max_effort_factor);
+  v::requireNonNegative("SimConfig.contact_distance", contact_distance, "m");
+}
+
 Simulator::Simulator(const hexapod_description::RobotDescription& desc, const Terrain& terrain, const SimConfig& config)
     : impl_(std::make_unique<Impl>()), config_(config) {
+  config_.validate();
   if (!desc.model) throw SimError("RobotDescription has no parsed URDF model");
   impl_->model = std::const_pointer_cast<urdf::ModelInterface>(desc.model);
   std::vector<std::string> feet;
@@ -461,6 +486,7 @@ Simulator::Simulator(const hexapod_description::RobotDescription& desc, const Te
 Simulator::Simulator(const std::string& urdf_path, const std::vector<std::string>& joint_names,
                      const std::vector<std::string>& foot_links, const Terrain& terrain, const SimConfig& config)
     : impl_(std::make_unique<Impl>()), config_(config) {
+  config_.validate();
   impl_->model = urdf::parseURDFFile(urdf_path);
   if (!impl_->model) throw SimError("URDF '" + urdf_path + "': cannot be read or parsed");
   impl_->build(joint_names, foot_links, config_);
@@ -470,7 +496,6 @@ Simulator::Simulator(const std::string& urdf_path, const std::vector<std::string
 Simulator::~Simulator() = default;
 
 void Simulator::init(const Terrain& terrain) {
-  if (!(config_.dt > 0) || config_.substeps < 1) throw SimError("SimConfig: need dt > 0 and substeps >= 1");
   impl_->foot_friction = config_.foot_friction;
   const int n = numJoints();
   if (config_.spawn_q.size() == 0) config_.spawn_q = Eigen::VectorXd::Zero(n);
@@ -741,26 +766,6 @@ double Simulator::rayTest(const Eigen::Vector3d& from, const Eigen::Vector3d& to
   if (!cb.hasHit()) return 2.0;
   if (normal) *normal = eig(cb.m_hitNormalWorld);
   return cb.m_closestHitFraction;
-}
-
-Eigen::VectorXd nominalStanceJointPositions(const hexapod_description::RobotDescription& desc, double reach,
-                                            double depth) {
-  Eigen::VectorXd q(desc.numJoints());
-  for (const auto& leg : desc.legs) {
-    const double l0 = leg.joints[1].origin.translation().x();
-    const double l1 = leg.joints[2].origin.translation().x();
-    const double l2 = leg.shank_to_foot.translation().x();
-    const double s = -leg.joints[1].axis.y();  // +1 when the pitch axis is -y (positive lifts)
-    const double a = reach - l0, b = -depth;
-    const double c2 = (a * a + b * b - l1 * l1 - l2 * l2) / (2 * l1 * l2);
-    if (std::abs(c2) > 1.0) throw SimError("nominal stance unreachable for leg " + leg.name);
-    const double t2 = -std::acos(c2);  // knee up
-    const double t1 = std::atan2(b, a) - std::atan2(l2 * std::sin(t2), l1 + l2 * std::cos(t2));
-    q[3 * leg.index] = 0.0;
-    q[3 * leg.index + 1] = s * t1;
-    q[3 * leg.index + 2] = s * t2;
-  }
-  return q;
 }
 
 }  // namespace hexapod_sim

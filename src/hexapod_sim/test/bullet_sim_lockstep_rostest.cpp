@@ -1,6 +1,6 @@
 // rostest of bullet_sim in lockstep mode: the simulator advances exactly one tick per JointCommand
 // answering the last tick, waits while none arrives, and falls back to holding after the timeout.
-#include "stance_ik.h"
+#include "rostest_util.h"
 
 #include <hexapod_msgs/JointCommand.h>
 #include <hexapod_msgs/LowState.h>
@@ -35,42 +35,51 @@ size_t pending() {
   return ticks.size();
 }
 
-/// Connects a /joint_command publisher to the simulator and returns the newest tick, after draining whatever
-/// the start-up timeouts produced (gtest: void, so failures come out through `ok`).
-void connectToSim(ros::Publisher* pub, uint64_t* newest, bool* ok) {
-  *ok = false;
+/// A /joint_command publisher connected to the simulator, answering tick `k` with the standing command.
+struct LockstepClient {
+  ros::Publisher pub;
+  uint64_t k = 0;        ///< newest tick received
+  uint64_t first = 0;    ///< k when connected
+  ros::WallTime t0;      ///< wall time when connected
+  hexapod_msgs::JointCommand cmd;
+  void answer(uint64_t tick) {
+    cmd.tick = tick;
+    pub.publish(cmd);
+  }
+};
+
+/// Connects `c` to the simulator and sets its newest tick, after draining whatever the start-up timeouts
+/// produced.
+testing::AssertionResult connectToSim(LockstepClient* c) {
   ros::NodeHandle nh;
-  *pub = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 10, false);
+  c->pub = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 10, false);
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (pub->getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
-  ASSERT_GT(pub->getNumSubscribers(), 0u);
-  ASSERT_TRUE(nextTick(newest, 10.0));
-  while (pending() > 0) ASSERT_TRUE(nextTick(newest, 1.0));
-  *ok = true;
+  while (c->pub.getNumSubscribers() == 0 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
+  if (c->pub.getNumSubscribers() == 0) return testing::AssertionFailure() << "bullet_sim never subscribed";
+  if (!nextTick(&c->k, 10.0)) return testing::AssertionFailure() << "no /low_state within 10 s";
+  while (pending() > 0)
+    if (!nextTick(&c->k, 1.0)) return testing::AssertionFailure() << "pending tick lost";
+  c->cmd = hexapod_sim_test::standingCommand(desc);
+  c->first = c->k;
+  c->t0 = ros::WallTime::now();
+  return testing::AssertionSuccess();
 }
 
 }  // namespace
 
 TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
-  ros::Publisher pub;
-  uint64_t k = 0;
-  bool ok = false;
-  connectToSim(&pub, &k, &ok);
-  ASSERT_TRUE(ok);
-  auto cmd = hexapod_sim_test::standingCommand(desc);
-  const uint64_t first = k;
-  const ros::WallTime t0 = ros::WallTime::now();
+  LockstepClient c;
+  ASSERT_TRUE(connectToSim(&c));
   const int n = 500;
   for (int i = 0; i < n; ++i) {
-    cmd.tick = k;
-    pub.publish(cmd);
+    c.answer(c.k);
     uint64_t next = 0;
-    ASSERT_TRUE(nextTick(&next, 0.4)) << "no tick after answering " << k;
-    ASSERT_EQ(next, k + 1);
-    k = next;
+    ASSERT_TRUE(nextTick(&next, 0.4)) << "no tick after answering " << c.k;
+    ASSERT_EQ(next, c.k + 1);
+    c.k = next;
   }
-  const double wall = (ros::WallTime::now() - t0).toSec();
-  EXPECT_EQ(k, first + n);
+  const double wall = (ros::WallTime::now() - c.t0).toSec();
+  EXPECT_EQ(c.k, c.first + n);
   ros::WallDuration(0.05).sleep();  // /clock travels on its own connection
   {
     // /clock is tick * dt, published on every clock_every-th tick (rates/clock)
@@ -78,28 +87,26 @@ TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
     ASSERT_TRUE(ros::NodeHandle("/bullet_sim").getParam("rates/clock", clock_rate));
     const uint64_t every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1000.0 / clock_rate)));
     std::lock_guard<std::mutex> l(mu);
-    EXPECT_NEAR(last_clock, 1e-3 * static_cast<double>(k / every * every), 1e-9);
+    EXPECT_NEAR(last_clock, 1e-3 * static_cast<double>(c.k / every * every), 1e-9);
   }
   RecordProperty("round_trips_per_s", static_cast<int>(n / wall));
   // without an answer the simulator waits ...
   ros::WallDuration(0.3).sleep();
   EXPECT_EQ(pending(), 0u);
   // ... a stale answer does not release it ...
-  cmd.tick = k - 1;
-  pub.publish(cmd);
+  c.answer(c.k - 1);
   ros::WallDuration(0.1).sleep();
   EXPECT_EQ(pending(), 0u);
   // ... and after the 0.5 s timeout it goes ahead by exactly one tick holding the last command.
   uint64_t next = 0;
   ASSERT_TRUE(nextTick(&next, 1.0));
-  EXPECT_EQ(next, k + 1);
-  k = next;
+  EXPECT_EQ(next, c.k + 1);
+  c.k = next;
   ros::WallDuration(0.3).sleep();
   EXPECT_EQ(pending(), 0u);
-  cmd.tick = k;
-  pub.publish(cmd);
+  c.answer(c.k);
   ASSERT_TRUE(nextTick(&next, 0.4));
-  EXPECT_EQ(next, k + 1);
+  EXPECT_EQ(next, c.k + 1);
 }
 
 // Run by bullet_sim_lockstep_capped.test (mode/real_time true, real_time_factor 2): answered as fast as this
@@ -107,21 +114,14 @@ TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
 TEST(BulletSimLockstepCapped, RunsAtMostRealTimeFactor) {
   double factor = 0;
   ASSERT_TRUE(ros::NodeHandle("/bullet_sim").getParam("mode/real_time_factor", factor));
-  ros::Publisher pub;
-  uint64_t k = 0;
-  bool ok = false;
-  connectToSim(&pub, &k, &ok);
-  ASSERT_TRUE(ok);
-  auto cmd = hexapod_sim_test::standingCommand(desc);
-  const uint64_t first = k;
-  const ros::WallTime t0 = ros::WallTime::now();
+  LockstepClient c;
+  ASSERT_TRUE(connectToSim(&c));
   const int n = 3000;  // 3 s of sim time
   for (int i = 0; i < n; ++i) {
-    cmd.tick = k;
-    pub.publish(cmd);
-    ASSERT_TRUE(nextTick(&k, 1.0));
+    c.answer(c.k);
+    ASSERT_TRUE(nextTick(&c.k, 1.0));
   }
-  const double rtf = 1e-3 * static_cast<double>(k - first) / (ros::WallTime::now() - t0).toSec();
+  const double rtf = 1e-3 * static_cast<double>(c.k - c.first) / (ros::WallTime::now() - c.t0).toSec();
   RecordProperty("rtf", std::to_string(rtf));
   EXPECT_LE(rtf, factor * 1.03);
   EXPECT_GE(rtf, factor * 0.7);  // the uncapped loop over TCP runs at 4-6x here
@@ -130,11 +130,8 @@ TEST(BulletSimLockstepCapped, RunsAtMostRealTimeFactor) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "bullet_sim_lockstep_rostest");
-  ros::NodeHandle nh, pnh("~");
-  std::string urdf, yaml;
-  pnh.getParam("urdf_path", urdf);
-  pnh.getParam("robot_yaml", yaml);
-  desc = hexapod_description::loadRobotDescription(urdf, yaml);
+  ros::NodeHandle nh;
+  desc = hexapod_sim_test::loadDescriptionFromPrivateParams();
   const auto hints = ros::TransportHints().tcpNoDelay();
   ros::Subscriber s1 = nh.subscribe<hexapod_msgs::LowState>(
       "/low_state", 1000,

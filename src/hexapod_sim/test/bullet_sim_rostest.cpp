@@ -1,6 +1,6 @@
 // rostest of bullet_sim in free-running real-time mode: every topic at its rate in sim time, the
 // robot holding a standing command stays put, bad commands are rejected and counted, services work.
-#include "stance_ik.h"
+#include "rostest_util.h"
 
 #include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/JointCommand.h>
@@ -176,11 +176,8 @@ TEST(BulletSim, ServicesResetAndReportBadTerrain) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "bullet_sim_rostest");
-  ros::NodeHandle nh, pnh("~");
-  std::string urdf, yaml;
-  pnh.getParam("urdf_path", urdf);
-  pnh.getParam("robot_yaml", yaml);
-  desc = hexapod_description::loadRobotDescription(urdf, yaml);
+  ros::NodeHandle nh;
+  desc = hexapod_sim_test::loadDescriptionFromPrivateParams();
   const auto hints = ros::TransportHints().tcpNoDelay();
   std::vector<ros::Subscriber> subs;
   subs.push_back(nh.subscribe<rosgraph_msgs::Clock>("/clock", 5000, [](const rosgraph_msgs::Clock::ConstPtr& m) {

@@ -1,6 +1,9 @@
-// Depth camera against analytic ray-plane / ray-box intersections, and Embree against Bullet.
+// Depth camera against analytic ray-plane / ray-box intersections, and Embree against the Bullet
+// ray-test oracle (bullet_ray_camera.h).
+#include "bullet_ray_camera.h"
 #include "test_util.h"
 
+#include <hexapod_description/validation.h>
 #include <hexapod_sim/depth_camera.h>
 
 #include <gtest/gtest.h>
@@ -15,9 +18,15 @@ struct Fixture {
   hexapod_description::RobotDescription desc = hexapod_sim_test::loadDesc();
   SimConfig cfg;
   Fixture() {
-    cfg.spawn_q = nominalStanceJointPositions(desc);
+    cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
     cfg.spawn_above_terrain = false;
     cfg.spawn_position = Eigen::Vector3d(0, 0, 0.25);
+  }
+  /// The default camera, blind to the robot's own links.
+  static CameraConfig terrainOnlyCamera() {
+    CameraConfig c;
+    c.see_robot = false;
+    return c;
   }
 };
 
@@ -52,14 +61,13 @@ TEST(DepthCamera, FloorAndBoxDepthMatchGeometry) {
   t.boxes.push_back(box);
   Simulator sim(fx.desc, t, fx.cfg);
   const Eigen::Vector3d lo = box.position - 0.5 * box.size, hi = box.position + 0.5 * box.size;
-  for (auto backend : {CameraConfig::kEmbree, CameraConfig::kBullet}) {
-    CameraConfig cc;
-    cc.width = 80;
-    cc.height = 60;
-    cc.see_robot = false;
-    cc.backend = backend;
-    DepthCamera cam(cc);
-    const DepthFrame f = cam.render(sim);
+  CameraConfig cc;
+  cc.width = 80;
+  cc.height = 60;
+  cc.see_robot = false;
+  DepthCamera embree(cc);
+  for (const std::string backend : {"embree", "bullet oracle"}) {
+    const DepthFrame f = backend == "embree" ? embree.render(sim) : hexapod_sim_test::renderWithBulletRayTest(sim, cc);
     const Eigen::Isometry3d pose = sim.linkPose("camera_depth_optical_frame");
     const PinholeIntrinsics k = PinholeIntrinsics::fromConfig(cc);
     int on_box = 0, valid = 0;
@@ -99,9 +107,7 @@ TEST(DepthCamera, SeesTheRobotsOwnLegAndAgreesWithBullet) {
   cc.width = 160;
   cc.height = 120;
   DepthCamera embree(cc);
-  cc.backend = CameraConfig::kBullet;
-  DepthCamera bullet(cc);
-  const DepthFrame fe = embree.render(sim), fb = bullet.render(sim);
+  const DepthFrame fe = embree.render(sim), fb = hexapod_sim_test::renderWithBulletRayTest(sim, cc);
   const Eigen::Isometry3d pose = sim.linkPose("camera_depth_optical_frame");
   const PinholeIntrinsics k = PinholeIntrinsics::fromConfig(cc);
   int leg_pixels = 0, agree = 0, both = 0;
@@ -123,8 +129,7 @@ TEST(DepthCamera, SeesTheRobotsOwnLegAndAgreesWithBullet) {
 TEST(DepthCamera, NoiseAndDropoutFollowTheModel) {
   Fixture fx;
   Simulator sim(fx.desc, flatTerrain(), fx.cfg);
-  CameraConfig cc;
-  cc.see_robot = false;
+  CameraConfig cc = Fixture::terrainOnlyCamera();
   DepthCamera clean(cc);
   cc.noise_sigma0 = 0.002;
   cc.noise_sigma_quadratic = 0.005;
@@ -152,8 +157,7 @@ TEST(DepthCamera, NoiseAndDropoutFollowTheModel) {
 TEST(DepthCamera, PointsAreInTheOpticalFrame) {
   Fixture fx;
   Simulator sim(fx.desc, flatTerrain(), fx.cfg);
-  CameraConfig cc;
-  cc.see_robot = false;
+  CameraConfig cc = Fixture::terrainOnlyCamera();
   DepthCamera cam(cc);
   const DepthFrame f = cam.render(sim);
   const Eigen::Isometry3d pose = sim.linkPose("camera_depth_optical_frame");
@@ -167,8 +171,26 @@ TEST(DepthCamera, PointsAreInTheOpticalFrame) {
 TEST(DepthCamera, RejectsBadConfig) {
   CameraConfig cc;
   cc.width = 0;
-  EXPECT_THROW(DepthCamera{cc}, SimError);
+  EXPECT_THROW(DepthCamera{cc}, hexapod_description::ParameterError);
   cc.width = 10;
   cc.max_range = 0.05;
-  EXPECT_THROW(DepthCamera{cc}, SimError);
+  EXPECT_THROW(DepthCamera{cc}, hexapod_description::ParameterError);
+  // each bad field is named, with its value
+  auto rejected = [](const CameraConfig& bad) { return hexapod_sim_test::rejectedParameter([&] { bad.validate(); }); };
+  CameraConfig c;
+  c.height = -3;
+  EXPECT_EQ(rejected(c), "CameraConfig.height = -3");
+  c = CameraConfig();
+  c.hfov = M_PI;
+  EXPECT_EQ(rejected(c).rfind("CameraConfig.hfov = 3.14", 0), 0u);
+  c = CameraConfig();
+  c.dropout_probability = 1.5;
+  EXPECT_EQ(rejected(c), "CameraConfig.dropout_probability = 1.5");
+  c = CameraConfig();
+  c.noise_sigma0 = -0.1;
+  EXPECT_EQ(rejected(c), "CameraConfig.noise_sigma0 = -0.1");
+  c = CameraConfig();
+  c.min_range = 5.0;  // beyond max_range 4
+  EXPECT_EQ(rejected(c), "CameraConfig.min_range = 5");
+  EXPECT_EQ(rejected(CameraConfig()), "accepted");
 }

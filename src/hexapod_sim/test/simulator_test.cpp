@@ -2,12 +2,14 @@
 // analytic mechanics (pendulum period, rest height, friction cone) and forward kinematics.
 #include "test_util.h"
 
+#include <hexapod_description/validation.h>
 #include <hexapod_sim/simulator.h>
 
 #include <gtest/gtest.h>
 #include <urdf_model/model.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace hexapod_sim;
@@ -208,7 +210,7 @@ class HexapodStanding : public ::testing::Test {
  protected:
   void SetUp() override {
     desc = hexapod_sim_test::loadDesc();
-    cfg.spawn_q = nominalStanceJointPositions(desc, 0.24, 0.23);
+    cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
     cfg.spawn_position = Eigen::Vector3d(0, 0, 0.26);
   }
   hexapod_description::RobotDescription desc;
@@ -326,16 +328,60 @@ TEST_F(HexapodStanding, StandsOnStripsToo) {
   EXPECT_LT((sim.state().base_position - p0).norm(), 1e-3);
 }
 
-TEST(NominalStance, PutsFeetWhereAsked) {
+TEST(NominalStance, SpawnedFeetLandWhereAsked) {
+  // hexapod_description::stanceJointPositions spawned into Bullet: the foot links of the imported
+  // multibody sit 0.24 m out from each hip yaw axis and 0.23 m below the hip.
   const auto desc = hexapod_sim_test::loadDesc();
-  const Eigen::VectorXd q = nominalStanceJointPositions(desc, 0.24, 0.23);
+  SimConfig cfg;
+  cfg.fixed_base = true;
+  cfg.spawn_above_terrain = false;
+  cfg.spawn_position = Eigen::Vector3d(0.3, -0.2, 1.0);
+  cfg.spawn_yaw = 0.4;
+  cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
+  Simulator sim(desc, flatTerrain(-5.0), cfg);
+  const Eigen::Isometry3d base = sim.linkPose(desc.base_link);
   for (const auto& leg : desc.legs) {
-    const Eigen::Vector3d p = footFk(leg, Eigen::Isometry3d::Identity(), q.segment<3>(3 * leg.index));
-    const Eigen::Vector3d d = p - leg.hip_position;
-    EXPECT_NEAR(d.head<2>().norm(), 0.24, 1e-9);
-    EXPECT_NEAR(d.z(), -0.23, 1e-9);
+    const Eigen::Vector3d d = base.inverse() * sim.linkPose(leg.foot_link).translation() - leg.hip_position;
+    EXPECT_NEAR(d.head<2>().norm(), 0.24, 1e-9) << leg.name;
+    EXPECT_NEAR(d.z(), -0.23, 1e-9) << leg.name;
   }
-  EXPECT_THROW(nominalStanceJointPositions(desc, 2.0, 0.23), SimError);
+  EXPECT_THROW(hexapod_description::stanceJointPositions(desc, 2.0, 0.23), hexapod_description::DescriptionError);
+}
+
+TEST(SimConfigValidation, BadValuesAreRejectedWithTheirName) {
+  const auto desc = hexapod_sim_test::loadDesc();
+  auto rejected = [&](const SimConfig& bad) {  // the constructor validates
+    return hexapod_sim_test::rejectedParameter([&] { Simulator sim(desc, flatTerrain(), bad); });
+  };
+  SimConfig c;
+  c.dt = 0.0;
+  EXPECT_EQ(rejected(c), "SimConfig.dt = 0");
+  c = SimConfig();
+  c.substeps = 0;
+  EXPECT_EQ(rejected(c), "SimConfig.substeps = 0");
+  c = SimConfig();
+  c.foot_friction = -0.5;
+  EXPECT_EQ(rejected(c), "SimConfig.foot_friction = -0.5");
+  c = SimConfig();
+  c.restitution = 2.0;
+  EXPECT_EQ(rejected(c), "SimConfig.restitution = 2");
+  c = SimConfig();
+  c.spawn_position.y() = std::nan("");
+  EXPECT_EQ(rejected(c), "SimConfig.spawn_position[1] = nan");
+  c = SimConfig();
+  c.max_kd = -1.0;
+  EXPECT_EQ(rejected(c), "SimConfig.max_kd = -1");
+  c = SimConfig();
+  c.contact_distance = -1e-3;
+  EXPECT_EQ(rejected(c), "SimConfig.contact_distance = -0.001");
+  c = SimConfig();
+  c.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
+  c.spawn_q[7] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(rejected(c), "SimConfig.spawn_q[7] = inf");
+  c = SimConfig();
+  c.solver_iterations = 0;
+  EXPECT_THROW(c.validate(), hexapod_description::ParameterError);
+  EXPECT_EQ(rejected(SimConfig()), "accepted");
 }
 
 TEST_F(HexapodStanding, SubstepsStabiliseStiffJointDamping) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <hexapod_description/robot_description.h>
+#include <hexapod_description/validation.h>
 #include <hexapod_sim/simulator.h>
 
 #include <cstdio>
@@ -19,6 +20,17 @@ inline hexapod_description::RobotDescription loadDesc() {
 }
 inline std::string terrainPath(const std::string& name) {
   return std::string(HEXAPOD_SIM_DIR) + "/config/terrains/" + name + ".yaml";
+}
+
+/// Runs `f`: "<name> = <value>" of the hexapod_description::ParameterError it throws, or "accepted".
+template <typename F>
+std::string rejectedParameter(F&& f) {
+  try {
+    f();
+  } catch (const hexapod_description::ParameterError& e) {
+    return e.name() + " = " + e.value();
+  }
+  return "accepted";
 }
 
 /// Writes `text` to a unique temporary file and returns its path.

@@ -1,6 +1,8 @@
-// ROS-free simulated depth camera: a pinhole model ray-cast against the simulator's terrain and the
-// robot's own collision shapes (a leg in view occludes the ground, as on a real camera). Points are
-// returned in the camera optical frame (z forward, x right, y down).
+// ROS-free simulated depth camera: a pinhole model ray-cast with Embree (packets of 16 coherent rays)
+// against the simulator's terrain and the robot's own collision shapes (a leg in view occludes the
+// ground, as on a real camera). Points are returned in the camera optical frame (z forward, x right,
+// y down). Bullet's own rayTest casts the same rays about 5x slower; the tests use it as the oracle
+// (test/bullet_ray_camera.h) and sim_bench times it next to Embree.
 #pragma once
 
 #include <hexapod_sim/simulator.h>
@@ -26,8 +28,10 @@ struct CameraConfig {
   double noise_sigma_quadratic = 0.0;
   double dropout_probability = 0.0;  ///< each valid pixel is dropped with this probability
   bool see_robot = true;           ///< include the robot's own links (legs) in the scene
-  enum Backend { kEmbree, kBullet } backend = kEmbree;  ///< Embree (fast) or btCollisionWorld::rayTest
   uint64_t seed = 1;
+
+  /// Throws hexapod_description::ParameterError naming the first bad field; DepthCamera's constructor calls it.
+  void validate() const;
 };
 
 struct DepthFrame {

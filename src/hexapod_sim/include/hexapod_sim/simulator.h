@@ -56,8 +56,8 @@ struct SimConfig {
   Eigen::Vector3d spawn_position{0.0, 0.0, 0.30};
   double spawn_yaw = 0.0;           ///< [rad]
   bool spawn_above_terrain = true;
-  /// Spawn joint positions in joint order [rad]; empty: all zero. The simulator holds them with
-  /// default_kp / default_kd until the first command arrives.
+  /// Spawn joint positions in joint order [rad] (a standing pose: hexapod_description::stanceJointPositions);
+  /// empty: all zero. The simulator holds them with default_kp / default_kd until the first command arrives.
   Eigen::VectorXd spawn_q;
   double default_kp = 60.0;         ///< [N m/rad] gains of the hold command before any command
   double default_kd = 1.0;          ///< [N m s/rad]
@@ -69,6 +69,11 @@ struct SimConfig {
   double max_effort_factor = 2.0;
 
   double contact_distance = 0.002;  ///< a foot counts as in contact at Bullet distance <= this [m]
+
+  /// Throws hexapod_description::ParameterError naming the first bad field ("SimConfig.dt = 0 is out of
+  /// range: allowed (0, inf) s"). The Simulator constructors call it. `gravity` is not checked: it is the
+  /// input through which the tests inject a numerical blow-up (the ROS layer bounds it).
+  void validate() const;
 };
 
 /// One actuator command per joint, in the simulator's joint order (jointNames()); paper Eq. 23.
@@ -188,11 +193,5 @@ class Simulator {
   void init(const Terrain& terrain);
   void updateState(bool first);
 };
-
-/// Joint angles of a nominal stance: for each leg, hip yaw 0 and the foot centre `reach` [m] from
-/// the hip yaw axis along the mounting direction and `depth` [m] below the hip (knee up).
-/// Throws SimError if unreachable. Joint order of desc.jointNames().
-Eigen::VectorXd nominalStanceJointPositions(const hexapod_description::RobotDescription& desc, double reach = 0.24,
-                                            double depth = 0.23);
 
 }  // namespace hexapod_sim

@@ -11,7 +11,8 @@
 #include <hexapod_msgs/JointCommand.h>
 #include <hexapod_msgs/LowState.h>
 #include <hexapod_description/robot_description.h>
-#include <hexapod_description/ros/geometry_conversions.h>
+#include <hexapod_description/ros/param_reader.h>
+#include <hexapod_description/validation.h>
 #include <hexapod_msgs/LoadTerrain.h>
 #include <hexapod_msgs/ResetRobot.h>
 #include <hexapod_sim/depth_camera.h>
@@ -30,6 +31,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/UInt64.h>
+#include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -42,9 +44,6 @@
 
 namespace hexapod_sim {
 
-using hexapod_description::ros_conversions::toPoint;
-using hexapod_description::ros_conversions::toQuaternion;
-using hexapod_description::ros_conversions::toVector3;
 
 class BulletSimNodelet : public nodelet::Nodelet {
  public:
@@ -62,10 +61,10 @@ class BulletSimNodelet : public nodelet::Nodelet {
     pnh_.setCallbackQueue(&queue_);
     try {
       setUp();
-    } catch (const std::exception& e) {
-      NODELET_FATAL("bullet_sim: %s", e.what());
+    } catch (const std::exception& e) {  // the nodelet loader swallows what onInit throws: log it first
+      NODELET_ERROR("bullet_sim: %s", e.what());
       ros::requestShutdown();
-      return;
+      throw;
     }
     thread_ = std::thread([this] {
       if (run() != 0) ros::requestShutdown();  // a required node: the launch ends with it
@@ -77,19 +76,19 @@ class BulletSimNodelet : public nodelet::Nodelet {
     if (params_.urdf_path.empty()) {
       std::string xml;
       if (!nh_.getParam("/robot_description", xml))
-        throw ros_params::ParamError("~urdf_path is empty and /robot_description is not set");
+        throw hexapod_description::ParameterError(hexapod_description::ros_params::fullName(pnh_, "urdf_path"), "\"\"",
+                                                  "a URDF path, or the /robot_description parameter set");
       desc_ = hexapod_description::loadRobotDescriptionFromString(xml, params_.robot_yaml);
     } else {
       desc_ = hexapod_description::loadRobotDescription(params_.urdf_path, params_.robot_yaml);
     }
     SimConfig cfg = params_.sim;
     if (params_.spawn_joint_positions.empty()) {
-      cfg.spawn_q = nominalStanceJointPositions(desc_, params_.stance_reach, params_.stance_depth);
+      cfg.spawn_q = hexapod_description::stanceJointPositions(desc_, params_.stance_reach, params_.stance_depth);
     } else {
-      if (static_cast<int>(params_.spawn_joint_positions.size()) != desc_.numJoints())
-        throw ros_params::ParamError("parameter ~spawn/joint_positions has " +
-                                     std::to_string(params_.spawn_joint_positions.size()) + " values, the robot " +
-                                     std::to_string(desc_.numJoints()) + " joints");
+      hexapod_description::validation::requireSize(
+          hexapod_description::ros_params::fullName(pnh_, "spawn/joint_positions"), params_.spawn_joint_positions.size(),
+          static_cast<size_t>(desc_.numJoints()));
       cfg.spawn_q = Eigen::Map<const Eigen::VectorXd>(params_.spawn_joint_positions.data(), desc_.numJoints());
     }
     sim_ = std::make_unique<Simulator>(desc_, loadTerrainFile(params_.terrain_path), cfg);
@@ -212,13 +211,15 @@ class BulletSimNodelet : public nodelet::Nodelet {
 
   bool onReset(hexapod_msgs::ResetRobot::Request& req, hexapod_msgs::ResetRobot::Response& res) {
     try {
-      const auto& o = req.pose.orientation;
-      const double qn = std::sqrt(o.x * o.x + o.y * o.y + o.z * o.z + o.w * o.w);
-      Eigen::Isometry3d pose = sim_->spawnPose();
-      if (qn > 1e-6) {
+      Eigen::Quaterniond orientation;
+      tf2::fromMsg(req.pose.orientation, orientation);
+      Eigen::Isometry3d pose = sim_->spawnPose();  // an all-zero orientation asks for the spawn pose
+      if (orientation.norm() > 1e-6) {
+        Eigen::Vector3d position;
+        tf2::fromMsg(req.pose.position, position);
         pose = Eigen::Isometry3d::Identity();
-        pose.linear() = Eigen::Quaterniond(o.w, o.x, o.y, o.z).normalized().toRotationMatrix();
-        pose.translation() = Eigen::Vector3d(req.pose.position.x, req.pose.position.y, req.pose.position.z);
+        pose.linear() = orientation.normalized().toRotationMatrix();
+        pose.translation() = position;
       }
       Eigen::VectorXd q;
       if (!req.joint_positions.empty())
@@ -273,11 +274,11 @@ class BulletSimNodelet : public nodelet::Nodelet {
       od.header.stamp = stamp;
       od.header.frame_id = params_.odom_frame;
       od.child_frame_id = params_.base_frame;
-      od.pose.pose.position = toPoint(s.base_position);
-      od.pose.pose.orientation = toQuaternion(s.base_orientation);
+      od.pose.pose.position = tf2::toMsg(s.base_position);
+      od.pose.pose.orientation = tf2::toMsg(s.base_orientation);
       // nav_msgs convention: the twist is expressed in child_frame_id (base_link)
-      od.twist.twist.linear = toVector3(s.base_orientation.inverse() * s.base_linear_velocity);
-      od.twist.twist.angular = toVector3(s.base_angular_velocity_body);
+      tf2::toMsg(s.base_orientation.inverse() * s.base_linear_velocity, od.twist.twist.linear);
+      tf2::toMsg(s.base_angular_velocity_body, od.twist.twist.angular);
       odom_pub_.publish(od_ptr);
     }
 
@@ -297,14 +298,14 @@ class BulletSimNodelet : public nodelet::Nodelet {
     sensor_msgs::Imu& imu = low.imu;
     imu.header.stamp = stamp;
     imu.header.frame_id = params_.base_frame;
-    imu.orientation = toQuaternion(s.imu.orientation);
+    imu.orientation = tf2::toMsg(s.imu.orientation);
     Eigen::Vector3d w = s.imu.angular_velocity, a = s.imu.linear_acceleration;
     if (params_.imu_gyro_noise > 0)
       for (int k = 0; k < 3; ++k) w[k] += params_.imu_gyro_noise * gauss_(rng_);
     if (params_.imu_accel_noise > 0)
       for (int k = 0; k < 3; ++k) a[k] += params_.imu_accel_noise * gauss_(rng_);
-    imu.angular_velocity = toVector3(w);
-    imu.linear_acceleration = toVector3(a);
+    tf2::toMsg(w, imu.angular_velocity);
+    tf2::toMsg(a, imu.linear_acceleration);
     for (int k = 0; k < 3; ++k) {
       imu.orientation_covariance[4 * k] = 1e-9;
       imu.angular_velocity_covariance[4 * k] = std::max(1e-12, params_.imu_gyro_noise * params_.imu_gyro_noise);
@@ -316,8 +317,8 @@ class BulletSimNodelet : public nodelet::Nodelet {
       c.foot = sim_->footLinks()[f];
       c.in_contact = s.feet[f].in_contact;
       c.normal_force = s.feet[f].normal_force;
-      c.point = toPoint(s.feet[f].point);
-      c.normal = toVector3(s.feet[f].normal);
+      c.point = tf2::toMsg(s.feet[f].point);
+      tf2::toMsg(s.feet[f].normal, c.normal);
       c.slip_speed = s.feet[f].slip_speed;
       low.contacts.push_back(c);
     }
@@ -327,7 +328,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
       geometry_msgs::TransformStamped tf;
       tf.header = od_ptr->header;
       tf.child_frame_id = params_.base_frame;
-      tf.transform.translation = toVector3(s.base_position);
+      tf2::toMsg(s.base_position, tf.transform.translation);
       tf.transform.rotation = od_ptr->pose.pose.orientation;
       tf_->sendTransform(tf);
     }
@@ -401,9 +402,9 @@ class BulletSimNodelet : public nodelet::Nodelet {
     }
     for (const auto& b : t.boxes) {
       auto m = base(visualization_msgs::Marker::CUBE);
-      m.pose.position = toPoint(b.position);
-      m.pose.orientation = toQuaternion(Eigen::Quaterniond(b.pose().linear()));
-      m.scale = toVector3(b.size);
+      m.pose.position = tf2::toMsg(b.position);
+      m.pose.orientation = tf2::toMsg(Eigen::Quaterniond(b.pose().linear()));
+      tf2::toMsg(b.size, m.scale);
       arr.markers.push_back(m);
     }
     for (const auto& hm : t.heightmaps) {
@@ -412,7 +413,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
       for (int i = 0; i + 1 < hm.heights.rows(); ++i)
         for (int j = 0; j + 1 < hm.heights.cols(); ++j) {
           auto v = [&](int a, int b) {
-            return toPoint(Eigen::Vector3d(hm.origin.x() + a * hm.resolution, hm.origin.y() + b * hm.resolution, hm.heights(a, b)));
+            return tf2::toMsg(Eigen::Vector3d(hm.origin.x() + a * hm.resolution, hm.origin.y() + b * hm.resolution, hm.heights(a, b)));
           };
           for (auto p : {v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j), v(i + 1, j + 1), v(i, j + 1)}) m.points.push_back(p);
         }
