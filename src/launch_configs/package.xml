@@ -17,6 +17,8 @@
   <depend>hexapod_planner</depend>
   <depend>hexapod_control</depend>
   <depend>hexapod_sim</depend>
+  <depend>nlohmann-json3-dev</depend>
+  <depend>tf2_eigen</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

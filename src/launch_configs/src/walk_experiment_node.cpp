@@ -5,48 +5,41 @@
 #include <ros/ros.h>
 
 #include <geometry_msgs/Twist.h>
-#include <hexapod_msgs/GaitState.h>
+#include <hexapod_description/ros/param_reader.h>
 #include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/FootholdPlan.h>
+#include <hexapod_msgs/GaitState.h>
 #include <hexapod_sim/terrain.h>
 #include <hexapod_sim/walk_metrics.h>
 #include <nav_msgs/Odometry.h>
+#include <nlohmann/json.hpp>
+#include <tf2_eigen/tf2_eigen.h>
 
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <memory>
-#include <sstream>
+#include <string>
 
 namespace {
 
-template <typename T>
-T param(ros::NodeHandle& nh, const std::string& name, T def, T lo, T hi) {
-  T v = def;
-  nh.param(name, v, def);
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream s;
-    s << "parameter ~" << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
-    throw std::invalid_argument(s.str());
-  }
-  return v;
-}
+using hexapod_description::ros_params::read;
+using hexapod_description::ros_params::readInRange;
 
 class WalkExperiment {
  public:
   explicit WalkExperiment(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
-    speed_ = param(pnh, "speed", 0.15, -0.5, 0.5);
-    lateral_ = param(pnh, "lateral_speed", 0.0, -0.5, 0.5);
-    yaw_rate_ = param(pnh, "yaw_rate", 0.0, -1.5, 1.5);
-    distance_ = param(pnh, "distance", 2.0, 0.0, 100.0);
-    duration_ = param(pnh, "walk_duration", 0.0, 0.0, 1000.0);  // > 0: walk this long instead of a distance
-    timeout_ = param(pnh, "timeout", 90.0, 1.0, 3600.0);
-    stand_time_ = param(pnh, "stand_time", 2.0, 0.0, 60.0);
-    stop_time_ = param(pnh, "stop_time", 1.0, 0.0, 60.0);
-    pnh.param<std::string>("output", output_, "walk_experiment.json");
-    pnh.param<std::string>("label", label_, "");
-    std::string terrain_path;
-    pnh.param<std::string>("terrain", terrain_path, "");
+    speed_ = readInRange(pnh, "speed", 0.15, -0.5, 0.5, "m/s");
+    lateral_ = readInRange(pnh, "lateral_speed", 0.0, -0.5, 0.5, "m/s");
+    yaw_rate_ = readInRange(pnh, "yaw_rate", 0.0, -1.5, 1.5, "rad/s");
+    distance_ = readInRange(pnh, "distance", 2.0, 0.0, 100.0, "m");
+    duration_ = readInRange(pnh, "walk_duration", 0.0, 0.0, 1000.0, "s");  // > 0: walk this long instead of a distance
+    timeout_ = readInRange(pnh, "timeout", 90.0, 1.0, 3600.0, "s");
+    stand_time_ = readInRange(pnh, "stand_time", 2.0, 0.0, 60.0, "s");
+    stop_time_ = readInRange(pnh, "stop_time", 1.0, 0.0, 60.0, "s");
+    output_ = read<std::string>(pnh, "output", "walk_experiment.json");
+    label_ = read<std::string>(pnh, "label", "");
+    const std::string terrain_path = read<std::string>(pnh, "terrain", "");
     if (!terrain_path.empty()) terrain_ = std::make_unique<hexapod_sim::Terrain>(hexapod_sim::loadTerrainFile(terrain_path));
     terrain_path_ = terrain_path;
 
@@ -91,13 +84,13 @@ class WalkExperiment {
     for (size_t i = 0; i < n; ++i) {
       in_contact_[i] = m->contacts[i].in_contact;
       slip_[i] = m->contacts[i].slip_speed;
-      point_[i] = Eigen::Vector3d(m->contacts[i].point.x, m->contacts[i].point.y, m->contacts[i].point.z);
+      tf2::fromMsg(m->contacts[i].point, point_[i]);
     }
-    const auto& p = odom_->pose.pose;
-    metrics_->update(m->header.stamp.toSec(), in_contact_, slip_, point_,
-                     Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
-                     Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z),
-                     phase_ == Phase::kWalk);
+    Eigen::Vector3d position;
+    Eigen::Quaterniond orientation;
+    tf2::fromMsg(odom_->pose.pose.position, position);
+    tf2::fromMsg(odom_->pose.pose.orientation, orientation);
+    metrics_->update(m->header.stamp.toSec(), in_contact_, slip_, point_, position, orientation, phase_ == Phase::kWalk);
   }
 
   void publishCmd(double vx, double vy, double wz) {
@@ -155,35 +148,30 @@ class WalkExperiment {
     const hexapod_sim::WalkMetrics::Totals t = metrics_ ? metrics_->totals() : hexapod_sim::WalkMetrics::Totals{};
     const double walked = walk_end_t_ - walk_start_t_;
     const double dist = std::hypot(x1_ - x0_, y1_ - y0_);
-    std::ofstream o(output_);
-    o << "{\n"
-      << "  \"label\": \"" << label_ << "\",\n"
-      << "  \"terrain\": \"" << terrain_path_ << "\",\n"
-      << "  \"result\": \"" << reason << "\",\n"
-      << "  \"fell\": " << (t.fell ? "true" : "false") << ",\n"
-      << "  \"slips\": " << t.slips << ",\n"
-      << "  \"touchdowns\": " << t.touchdowns << ",\n"
-      << "  \"edge_touchdowns\": " << t.edge_touchdowns << ",\n"
-      << "  \"roll_variance\": " << t.roll_variance << ",\n"
-      << "  \"pitch_variance\": " << t.pitch_variance << ",\n"
-      << "  \"roll_max\": " << t.roll_max << ",\n"
-      << "  \"pitch_max\": " << t.pitch_max << ",\n"
-      << "  \"distance\": " << dist << ",\n"
-      << "  \"walk_time\": " << walked << ",\n"
-      << "  \"mean_speed\": " << (walked > 0 ? dist / walked : 0.0) << ",\n"
-      << "  \"plans\": {";
-    bool first = true;
-    for (const auto& kv : plan_status_) {
-      o << (first ? "" : ", ") << "\"" << int(kv.first) << "\": " << kv.second;
-      first = false;
-    }
-    o << "},\n"
-      << "  \"mean_plan_adjustment\": " << (plan_adjustment_n_ ? plan_adjustment_sum_ / plan_adjustment_n_ : 0.0) << ",\n"
-      << "  \"blind_steps\": " << (gait_ ? gait_->blind_steps : 0) << ",\n"
-      << "  \"planned_steps\": " << (gait_ ? gait_->planned_steps : 0) << ",\n"
-      << "  \"qp_failures\": " << (gait_ ? gait_->qp_failures : 0) << "\n"
-      << "}\n";
-    o.close();
+    nlohmann::ordered_json plans = nlohmann::ordered_json::object();  // FootholdPlan status -> count
+    for (const auto& kv : plan_status_) plans[std::to_string(int(kv.first))] = kv.second;
+    const nlohmann::ordered_json report = {
+        {"label", label_},
+        {"terrain", terrain_path_},
+        {"result", reason},
+        {"fell", t.fell},
+        {"slips", t.slips},
+        {"touchdowns", t.touchdowns},
+        {"edge_touchdowns", t.edge_touchdowns},
+        {"roll_variance", t.roll_variance},
+        {"pitch_variance", t.pitch_variance},
+        {"roll_max", t.roll_max},
+        {"pitch_max", t.pitch_max},
+        {"distance", dist},
+        {"walk_time", walked},
+        {"mean_speed", walked > 0 ? dist / walked : 0.0},
+        {"plans", plans},
+        {"mean_plan_adjustment", plan_adjustment_n_ ? plan_adjustment_sum_ / plan_adjustment_n_ : 0.0},
+        {"blind_steps", gait_ ? gait_->blind_steps : 0},
+        {"planned_steps", gait_ ? gait_->planned_steps : 0},
+        {"qp_failures", gait_ ? gait_->qp_failures : 0},
+    };
+    std::ofstream(output_) << report.dump(2) << "\n";
     ROS_INFO("walk_experiment: %s — %d slips, %d/%d edge touchdowns, %.3f m in %.1f s; wrote %s", reason.c_str(),
              t.slips, t.edge_touchdowns, t.touchdowns, dist, walked, output_.c_str());
     ros::shutdown();
