@@ -522,21 +522,19 @@ double Simulator::totalMass() const {
   return m;
 }
 
-Eigen::VectorXd Simulator::jointLower() const {
-  Eigen::VectorXd v(numJoints());
-  for (int i = 0; i < numJoints(); ++i) v[i] = impl_->joints[i].lower;
+namespace {
+/// One field of every actuated joint, in joint order.
+template <typename Joints, typename Field>
+Eigen::VectorXd jointField(const Joints& joints, Field field) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(joints.size()));
+  for (size_t i = 0; i < joints.size(); ++i) v[static_cast<Eigen::Index>(i)] = joints[i].*field;
   return v;
 }
-Eigen::VectorXd Simulator::jointUpper() const {
-  Eigen::VectorXd v(numJoints());
-  for (int i = 0; i < numJoints(); ++i) v[i] = impl_->joints[i].upper;
-  return v;
-}
-Eigen::VectorXd Simulator::jointEffort() const {
-  Eigen::VectorXd v(numJoints());
-  for (int i = 0; i < numJoints(); ++i) v[i] = impl_->joints[i].effort;
-  return v;
-}
+}  // namespace
+
+Eigen::VectorXd Simulator::jointLower() const { return jointField(impl_->joints, &Impl::Joint::lower); }
+Eigen::VectorXd Simulator::jointUpper() const { return jointField(impl_->joints, &Impl::Joint::upper); }
+Eigen::VectorXd Simulator::jointEffort() const { return jointField(impl_->joints, &Impl::Joint::effort); }
 Eigen::MatrixXd Simulator::jointAxesWorld() const {
   Eigen::MatrixXd a(3, numJoints());
   for (int i = 0; i < numJoints(); ++i) {

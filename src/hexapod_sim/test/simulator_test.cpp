@@ -9,6 +9,7 @@
 #include <urdf_model/model.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -353,34 +354,26 @@ TEST(SimConfigValidation, BadValuesAreRejectedWithTheirName) {
   auto rejected = [&](const SimConfig& bad) {  // the constructor validates
     return hexapod_sim_test::rejectedParameter([&] { Simulator sim(desc, flatTerrain(), bad); });
   };
-  SimConfig c;
-  c.dt = 0.0;
-  EXPECT_EQ(rejected(c), "SimConfig.dt = 0");
-  c = SimConfig();
-  c.substeps = 0;
-  EXPECT_EQ(rejected(c), "SimConfig.substeps = 0");
-  c = SimConfig();
-  c.foot_friction = -0.5;
-  EXPECT_EQ(rejected(c), "SimConfig.foot_friction = -0.5");
-  c = SimConfig();
-  c.restitution = 2.0;
-  EXPECT_EQ(rejected(c), "SimConfig.restitution = 2");
-  c = SimConfig();
-  c.spawn_position.y() = std::nan("");
-  EXPECT_EQ(rejected(c), "SimConfig.spawn_position[1] = nan");
-  c = SimConfig();
-  c.max_kd = -1.0;
-  EXPECT_EQ(rejected(c), "SimConfig.max_kd = -1");
-  c = SimConfig();
-  c.contact_distance = -1e-3;
-  EXPECT_EQ(rejected(c), "SimConfig.contact_distance = -0.001");
-  c = SimConfig();
-  c.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
-  c.spawn_q[7] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(rejected(c), "SimConfig.spawn_q[7] = inf");
-  c = SimConfig();
-  c.solver_iterations = 0;
-  EXPECT_THROW(c.validate(), hexapod_description::ParameterError);
+  const std::vector<std::pair<std::function<void(SimConfig&)>, std::string>> cases = {
+      {[](SimConfig& c) { c.dt = 0.0; }, "SimConfig.dt = 0"},
+      {[](SimConfig& c) { c.substeps = 0; }, "SimConfig.substeps = 0"},
+      {[](SimConfig& c) { c.foot_friction = -0.5; }, "SimConfig.foot_friction = -0.5"},
+      {[](SimConfig& c) { c.restitution = 2.0; }, "SimConfig.restitution = 2"},
+      {[](SimConfig& c) { c.solver_iterations = 0; }, "SimConfig.solver_iterations = 0"},
+      {[](SimConfig& c) { c.spawn_position.y() = std::nan(""); }, "SimConfig.spawn_position[1] = nan"},
+      {[](SimConfig& c) { c.max_kd = -1.0; }, "SimConfig.max_kd = -1"},
+      {[](SimConfig& c) { c.contact_distance = -1e-3; }, "SimConfig.contact_distance = -0.001"},
+      {[&](SimConfig& c) {
+         c.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
+         c.spawn_q[7] = std::numeric_limits<double>::infinity();
+       },
+       "SimConfig.spawn_q[7] = inf"},
+  };
+  for (const auto& [change, expected] : cases) {
+    SimConfig c;
+    change(c);
+    EXPECT_EQ(rejected(c), expected);
+  }
   EXPECT_EQ(rejected(SimConfig()), "accepted");
 }
 
