@@ -128,10 +128,8 @@ TEST(BulletSimLockstepCapped, RunsAtMostRealTimeFactor) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bullet_sim_lockstep_rostest");
+  desc = hexapod_sim_test::initRostest(&argc, argv, "bullet_sim_lockstep_rostest");
   ros::NodeHandle nh;
-  desc = hexapod_sim_test::loadDescriptionFromPrivateParams();
   const auto hints = ros::TransportHints().tcpNoDelay();
   ros::Subscriber s1 = nh.subscribe<hexapod_msgs::LowState>(
       "/low_state", 1000,

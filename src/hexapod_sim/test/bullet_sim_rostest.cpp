@@ -174,10 +174,8 @@ TEST(BulletSim, ServicesResetAndReportBadTerrain) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bullet_sim_rostest");
+  desc = hexapod_sim_test::initRostest(&argc, argv, "bullet_sim_rostest");
   ros::NodeHandle nh;
-  desc = hexapod_sim_test::loadDescriptionFromPrivateParams();
   const auto hints = ros::TransportHints().tcpNoDelay();
   std::vector<ros::Subscriber> subs;
   subs.push_back(nh.subscribe<rosgraph_msgs::Clock>("/clock", 5000, [](const rosgraph_msgs::Clock::ConstPtr& m) {

@@ -6,6 +6,8 @@
 #include <hexapod_description/robot_description.h>
 #include <hexapod_msgs/JointCommand.h>
 
+#include <gtest/gtest.h>
+#include <ros/init.h>
 #include <ros/node_handle.h>
 
 #include <string>
@@ -26,8 +28,11 @@ inline hexapod_msgs::JointCommand standingCommand(const hexapod_description::Rob
   return c;
 }
 
-/// The robot named by the test node's private ~urdf_path and ~robot_yaml (set in the .test file).
-inline hexapod_description::RobotDescription loadDescriptionFromPrivateParams() {
+/// Initialises gtest and the test node `name`, and returns the robot named by its private ~urdf_path and
+/// ~robot_yaml (set in the .test file).
+inline hexapod_description::RobotDescription initRostest(int* argc, char** argv, const std::string& name) {
+  testing::InitGoogleTest(argc, argv);
+  ros::init(*argc, argv, name);
   const ros::NodeHandle pnh("~");
   std::string urdf, yaml;
   pnh.getParam("urdf_path", urdf);
