@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS hexapod_msgs hexapod_description std_msgs geometry_msgs
-  roscpp roslib nodelet pluginlib sensor_msgs nav_msgs visualization_msgs)
+  roscpp roslib nodelet pluginlib sensor_msgs nav_msgs visualization_msgs angles tf2_eigen)
 find_package(Eigen3 REQUIRED)
 # eiquadprog: PyPI C++ wheel (LGPL-3, linked dynamically) in build/third_party/cmeel.prefix, see
 # src/launch_configs/setup/pip-packages.txt; scripts/env.sh puts that prefix on CMAKE_PREFIX_PATH.
@@ -60,51 +60,12 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# ---- closed loop without ROS: needs the simulator core (build/test-time only) ----------------------
-# The controller library does not depend on the simulator; only the harness, its tool, the closed-loop
-# test and the benchmark do. Looked up as an installed library so that a missing simulator only disables
-# these targets.
-if(TARGET hexapod_sim_core)  # catkin_make: the simulator is a target of the same CMake project
-  get_target_property(HEXAPOD_SIM_SOURCE_DIR hexapod_sim_core SOURCE_DIR)
-  set(HEXAPOD_SIM_INCLUDE_DIR ${HEXAPOD_SIM_SOURCE_DIR}/include)
-  set(HEXAPOD_SIM_CORE_LIBRARY hexapod_sim_core)
-  set(HEXAPOD_SIM_TERRAIN_DIR ${HEXAPOD_SIM_SOURCE_DIR}/config/terrains)
-else()
-  find_path(HEXAPOD_SIM_INCLUDE_DIR hexapod_sim/simulator.h)
-  find_library(HEXAPOD_SIM_CORE_LIBRARY hexapod_sim_core)
-  find_path(HEXAPOD_SIM_TERRAIN_DIR strips.yaml PATH_SUFFIXES share/hexapod_sim/config/terrains)
-endif()
+# ---- benchmark of the core (tick, QP); the closed-loop figures are hexapod_integration's ---------------
 get_filename_component(HEXAPOD_DESCRIPTION_SHARE "${hexapod_description_DIR}/.." ABSOLUTE)
-if(HEXAPOD_SIM_INCLUDE_DIR AND HEXAPOD_SIM_CORE_LIBRARY AND HEXAPOD_SIM_TERRAIN_DIR)
-  set(HEXAPOD_HAVE_SIM TRUE)
-  add_library(${PROJECT_NAME}_harness STATIC tools/closed_loop_harness.cpp)
-  set_target_properties(${PROJECT_NAME}_harness PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(${PROJECT_NAME}_harness PUBLIC ${HEXAPOD_SIM_INCLUDE_DIR})
-  target_link_libraries(${PROJECT_NAME}_harness PUBLIC ${PROJECT_NAME}_core ${HEXAPOD_SIM_CORE_LIBRARY})
-  add_executable(hexapod_closed_loop tools/closed_loop_main.cpp)
-  target_link_libraries(hexapod_closed_loop ${PROJECT_NAME}_harness)
-  target_compile_definitions(hexapod_closed_loop PRIVATE
-    HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}" HEXAPOD_SIM_TERRAIN_DIR="${HEXAPOD_SIM_TERRAIN_DIR}")
-  install(TARGETS hexapod_closed_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-else()
-  message(WARNING "hexapod_sim core not installed (simulator.h: ${HEXAPOD_SIM_INCLUDE_DIR}, "
-    "library: ${HEXAPOD_SIM_CORE_LIBRARY}, terrains: ${HEXAPOD_SIM_TERRAIN_DIR}): closed-loop harness, "
-    "its test and tool are not built")
-endif()
-
-# ---- benchmark ----------------------------------------------------------------------------------------
 add_executable(hexapod_control_bench bench/control_bench.cpp)
 target_link_libraries(hexapod_control_bench ${PROJECT_NAME}_core)
 target_compile_definitions(hexapod_control_bench PRIVATE HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
-if(HEXAPOD_HAVE_SIM)
-  target_link_libraries(hexapod_control_bench ${PROJECT_NAME}_harness)
-  target_compile_definitions(hexapod_control_bench PRIVATE HEXAPOD_HAVE_SIM)
-endif()
 install(TARGETS hexapod_control_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-add_executable(hexapod_control_lockstep_probe tools/lockstep_probe.cpp)
-target_include_directories(hexapod_control_lockstep_probe PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(hexapod_control_lockstep_probe ${catkin_LIBRARIES})
-install(TARGETS hexapod_control_lockstep_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -119,18 +80,4 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(${PROJECT_NAME}_bad_input_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_bad_input_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest)
   add_dependencies(${PROJECT_NAME}_bad_input_rostest ${catkin_EXPORTED_TARGETS})
-  if(HEXAPOD_HAVE_SIM)
-    add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/control_sim.test test/control_sim_rostest.cpp)
-    target_include_directories(${PROJECT_NAME}_sim_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS} ${HEXAPOD_SIM_INCLUDE_DIR})
-    target_link_libraries(${PROJECT_NAME}_sim_rostest ${catkin_LIBRARIES} ${HEXAPOD_SIM_CORE_LIBRARY} gtest)
-    add_dependencies(${PROJECT_NAME}_sim_rostest ${catkin_EXPORTED_TARGETS})
-    add_rostest(test/control_sim_sensor_topics.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
-    add_rostest_gtest(${PROJECT_NAME}_strips_rostest test/control_strips.test test/control_strips_rostest.cpp)
-    target_include_directories(${PROJECT_NAME}_strips_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
-    target_link_libraries(${PROJECT_NAME}_strips_rostest ${catkin_LIBRARIES} gtest)
-    catkin_add_gtest(${PROJECT_NAME}_closed_loop_test test/closed_loop_test.cpp TIMEOUT 600)
-    target_link_libraries(${PROJECT_NAME}_closed_loop_test ${PROJECT_NAME}_harness gtest_main)
-    target_compile_definitions(${PROJECT_NAME}_closed_loop_test PRIVATE
-      HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}" HEXAPOD_SIM_TERRAIN_DIR="${HEXAPOD_SIM_TERRAIN_DIR}")
-  endif()
 endif()

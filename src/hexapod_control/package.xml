@@ -18,10 +18,14 @@
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>angles</depend>
+  <depend>tf2_eigen</depend>
   <depend>eigen</depend>
   <depend>nlopt</depend>
-  <!-- eiquadprog (LGPL-3, dynamically linked) comes as a PyPI C++ wheel: src/launch_configs/setup/pip-packages.txt -->
-  <test_depend>hexapod_sim</test_depend>
+  <!-- eiquadprog (LGPL-3, dynamically linked): the rosdep key; the library itself comes as a PyPI C++ wheel,
+       src/launch_configs/setup/pip-packages.txt -->
+  <depend>eiquadprog</depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <export>

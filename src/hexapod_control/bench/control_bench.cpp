@@ -1,19 +1,14 @@
-// hexapod_control_bench: control tick and CBC QP solve times; closed-loop real-time factor when the
-// simulator core is available. Prints `BENCH <name> key=value ...` lines (make bench collects them).
+// hexapod_control_bench: control tick and CBC QP solve times of the ROS-free core (no simulator; the
+// closed-loop and lockstep figures come from hexapod_integration's closed_loop_bench). Prints
+// `BENCH <name> key=value ...` lines (make bench collects them).
 #include "hexapod_control/balance_controller.h"
 #include "hexapod_control/controller.h"
-#ifdef HEXAPOD_HAVE_SIM
-#include "../tools/closed_loop_harness.h"
-#endif
 
 #include <hexapod_description/robot_description.h>
+#include <hexapod_description/statistics.h>
 
-#include <unistd.h>
-
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <random>
 #include <vector>
@@ -25,9 +20,8 @@ namespace {
 struct Stats {
   double median, p99;
 };
-Stats stats(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return {v[v.size() / 2], v[std::min(v.size() - 1, static_cast<size_t>(0.99 * v.size()))]};
+Stats stats(const std::vector<double>& v) {
+  return {hexapod_description::percentile(v, 0.5), hexapod_description::percentile(v, 0.99)};
 }
 
 std::vector<Eigen::Vector3d> tripodFeet(const hexapod_description::RobotDescription& robot, const std::vector<int>& legs,
@@ -108,42 +102,5 @@ int main() {
                 us.size(), c.currentStep(), c.qpFailures());
   }
 
-#ifdef HEXAPOD_HAVE_SIM
-  // ---- closed loop in-process (Bullet + controller), walking 0.2 m/s on flat ----
-  {
-    harness::Scenario s;
-    s.command.vx = 0.2;
-    s.duration = 10.0;
-    const auto r = harness::run(robot, s);
-    std::printf("BENCH control.closed_loop rtf=%.2f sim_time_s=%.1f tick_median_us=%.2f tick_p99_us=%.2f fell=%d "
-                "slips=%d mean_speed=%.4f\n",
-                r.rtf, r.sim_time, r.tick_us_median, r.tick_us_p99, r.fell, r.walk.slips, r.mean_speed);
-  }
-#endif
-
-  // ---- ROS lockstep loop: roslaunch bullet_sim + the nodelet + a probe on a private master port, with the
-  // simulator in the controller's nodelet manager (as in the stack), then in a process of its own (TCP) ----
-  if (std::system("rospack find hexapod_sim > /dev/null 2>&1") == 0) {
-    for (const std::string args : {"", " manager:= bench_name:=control.lockstep.tcp"}) {
-      const int port = 20000 + static_cast<int>(getpid() % 20000);
-      const std::string cmd = "ROS_MASTER_URI=http://localhost:" + std::to_string(port) +
-                              " timeout 150 roslaunch -p " + std::to_string(port) +
-                              " --no-summary hexapod_control lockstep_bench.launch" + args + " 2>/dev/null";
-      FILE* p = popen(cmd.c_str(), "r");
-      bool printed = false;
-      if (p) {
-        char line[512];
-        while (fgets(line, sizeof line, p))
-          if (std::string(line).rfind("BENCH ", 0) == 0) {
-            std::fputs(line, stdout);
-            printed = true;
-          }
-        pclose(p);
-      }
-      if (!printed) std::fprintf(stderr, "hexapod_control_bench: the ROS lockstep run (%s) printed no result\n", args.c_str());
-    }
-  } else {
-    std::fprintf(stderr, "hexapod_control_bench: hexapod_sim not on ROS_PACKAGE_PATH: no lockstep figure\n");
-  }
   return 0;
 }

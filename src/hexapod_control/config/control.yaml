@@ -6,7 +6,8 @@ robot_yaml: ""              # empty: $(find hexapod_description)/config/robot.ya
 gait:
   swing_duration: 0.3       # T_sw [s]
   stance_duration: 0.3      # T_st [s]
-  lift_off_phase: [0.0, 0.5, 0.0, 0.5, 0.0, 0.5]   # tripod A {0,2,4} at 0, B {1,3,5} at 0.5
+  # lift_off_phase: one cycle phase in [0, 1) per leg; unset = the tripod of robot.yaml's tripod_groups
+  # (A lifts off at 0, B at 0.5)
   wait_for_touchdown: true  # next tripod lifts only after the landing one touched down...
   max_touchdown_wait: 0.3   # ... waiting at most this [s]
 swing:

@@ -1,17 +1,11 @@
 #include "hexapod_control/balance_controller.h"
 
+#include <hexapod_description/validation.h>
+
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
+#include <string>
 
 namespace hexapod_control {
-namespace {
-[[noreturn]] void bad(const std::string& name, double value, const std::string& range) {
-  std::ostringstream s;
-  s << "CentroidalBalanceController::Config: " << name << " = " << value << " out of range " << range;
-  throw std::invalid_argument(s.str());
-}
-}  // namespace
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -25,29 +19,29 @@ Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
 }
 
 void CentroidalBalanceController::Config::validate() const {
+  using namespace hexapod_description::validation;
+  auto at = [](const char* name, int k) { return std::string("cbc.") + name + "[" + std::to_string(k) + "]"; };
   for (int k = 0; k < 3; ++k) {
-    if (!(kp_pos[k] >= 0 && kp_pos[k] < 1e5)) bad("kp_pos[" + std::to_string(k) + "]", kp_pos[k], "[0, 1e5)");
-    if (!(kd_pos[k] >= 0 && kd_pos[k] < 1e4)) bad("kd_pos[" + std::to_string(k) + "]", kd_pos[k], "[0, 1e4)");
-    if (!(kp_att[k] >= 0 && kp_att[k] < 1e5)) bad("kp_att[" + std::to_string(k) + "]", kp_att[k], "[0, 1e5)");
-    if (!(kd_att[k] >= 0 && kd_att[k] < 1e4)) bad("kd_att[" + std::to_string(k) + "]", kd_att[k], "[0, 1e4)");
+    requireRange(at("kp_pos", k), kp_pos[k], 0.0, 1e5);
+    requireRange(at("kd_pos", k), kd_pos[k], 0.0, 1e4);
+    requireRange(at("kp_att", k), kp_att[k], 0.0, 1e5);
+    requireRange(at("kd_att", k), kd_att[k], 0.0, 1e4);
   }
-  for (int k = 0; k < 6; ++k)
-    if (!(weights[k] > 0 && weights[k] < 1e6)) bad("weights[" + std::to_string(k) + "]", weights[k], "(0, 1e6)");
-  if (!(delta > 0 && delta < 10)) bad("delta", delta, "(0, 10)");
-  if (!(mu > 0 && mu <= 2)) bad("mu", mu, "(0, 2]");
-  if (!(fz_min >= 0 && fz_min < fz_max)) bad("fz_min", fz_min, "[0, fz_max)");
-  if (!(fz_max > 0 && fz_max < 1e4)) bad("fz_max", fz_max, "(0, 1e4) N");
-  if (!(gravity > 0 && gravity < 20)) bad("gravity", gravity, "(0, 20) m/s^2");
-  if (solver != "eiquadprog" && solver != "nlopt_slsqp")
-    throw std::invalid_argument("CentroidalBalanceController::Config: solver = '" + solver +
-                                "' not one of eiquadprog, nlopt_slsqp");
+  for (int k = 0; k < 6; ++k) requireRangeOpenLow(at("weights", k), weights[k], 0.0, 1e6);
+  requireRangeOpenLow("cbc.delta", delta, 0.0, 10.0);
+  requireRangeOpenLow("cbc.mu", mu, 0.0, 2.0);
+  requireRangeOpenLow("cbc.fz_max", fz_max, 0.0, 1e4, "N");
+  requireNonNegative("cbc.fz_min", fz_min, "N");
+  requireOrdered("cbc.fz_min", fz_min, "cbc.fz_max", fz_max);
+  requireRangeOpenLow("cbc.gravity", gravity, 0.0, 20.0, "m/s^2");
+  requireOneOf("cbc.solver", solver, {"eiquadprog", "nlopt_slsqp"});
 }
 
 CentroidalBalanceController::CentroidalBalanceController(const Config& config, double mass,
                                                          const Eigen::Matrix3d& inertia)
     : config_(config), mass_(mass), inertia_(inertia) {
   config_.validate();
-  if (!(mass > 0)) bad("mass", mass, "(0, inf) kg");
+  hexapod_description::validation::requirePositive("robot.total_mass", mass, "kg");
   solver_ = makeQpSolver(config_.solver);
 }
 

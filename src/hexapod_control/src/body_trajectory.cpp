@@ -1,30 +1,27 @@
 #include "hexapod_control/body_trajectory.h"
 
+#include <hexapod_description/validation.h>
+
+#include <angles/angles.h>
+
+#include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 namespace hexapod_control {
 namespace {
-[[noreturn]] void bad(const std::string& name, double value, const std::string& range) {
-  std::ostringstream s;
-  s << "BodyTrajectory::Config: " << name << " = " << value << " out of range " << range;
-  throw std::invalid_argument(s.str());
-}
 double approach(double x, double target, double max_step) {
   return x + std::clamp(target - x, -max_step, max_step);
 }
-double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
 void BodyTrajectory::Config::validate() const {
-  if (!(body_height > 0.05 && body_height < 0.45)) bad("body_height", body_height, "(0.05, 0.45) m");
-  if (!(max_accel > 0 && max_accel < 20)) bad("max_accel", max_accel, "(0, 20) m/s^2");
-  if (!(max_yaw_accel > 0 && max_yaw_accel < 50)) bad("max_yaw_accel", max_yaw_accel, "(0, 50) rad/s^2");
-  if (!(max_lead > 0 && max_lead < 1)) bad("max_lead", max_lead, "(0, 1) m");
-  if (!(max_yaw_lead > 0 && max_yaw_lead < 1.5)) bad("max_yaw_lead", max_yaw_lead, "(0, 1.5) rad");
-  if (!(height_time_constant >= 0 && height_time_constant < 10))
-    bad("height_time_constant", height_time_constant, "[0, 10) s");
+  using namespace hexapod_description::validation;
+  requireRangeOpenLow("body.body_height", body_height, 0.05, 0.45, "m");
+  requireRangeOpenLow("body.max_accel", max_accel, 0.0, 20.0, "m/s^2");
+  requireRangeOpenLow("body.max_yaw_accel", max_yaw_accel, 0.0, 50.0, "rad/s^2");
+  requireRangeOpenLow("body.max_lead", max_lead, 0.0, 1.0, "m");
+  requireRangeOpenLow("body.max_yaw_lead", max_yaw_lead, 0.0, 1.5, "rad");
+  requireRange("body.height_time_constant", height_time_constant, 0.0, 10.0, "s");
 }
 
 BodyTrajectory::BodyTrajectory(const Config& config) : config_(config) { config_.validate(); }
@@ -63,7 +60,7 @@ BodyState BodyTrajectory::update(double dt, const VelocityCommand& cmd, const Ei
   const Eigen::Vector3d off = correctionOffset();
   Eigen::Vector2d lead = (ref_ + off - measured).head<2>();
   if (lead.norm() > config_.max_lead) ref_.head<2>() -= lead * (1.0 - config_.max_lead / lead.norm());
-  const double yaw_lead = wrapAngle(yaw_ - measured_yaw);
+  const double yaw_lead = angles::normalize_angle(yaw_ - measured_yaw);
   if (std::abs(yaw_lead) > config_.max_yaw_lead)
     yaw_ = measured_yaw + std::copysign(config_.max_yaw_lead, yaw_lead);
   const double a = config_.height_time_constant > 0 ? std::min(1.0, dt / config_.height_time_constant) : 1.0;

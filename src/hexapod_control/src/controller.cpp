@@ -1,20 +1,21 @@
 #include "hexapod_control/controller.h"
 
+#include <hexapod_description/validation.h>
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 namespace hexapod_control {
 namespace {
 void check(const std::string& name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream s;
-    s << "Controller::Config: " << name << " = " << v << " out of range [" << lo << ", " << hi << "]";
-    throw std::invalid_argument(s.str());
-  }
+  hexapod_description::validation::requireRange("controller." + name, v, lo, hi);
 }
 double yawOf(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
+/// The configuration with the robot's tripod table when none is given.
+Controller::Config withGaitTable(Controller::Config c, const hexapod_description::RobotDescription& robot) {
+  if (c.gait.lift_off_phase.empty()) c.gait.lift_off_phase = GaitScheduler::Config::tripodTable(robot);
+  return c;
+}
 double finiteOr0(double x) { return std::isfinite(x) ? x : 0.0; }
 }  // namespace
 
@@ -42,9 +43,9 @@ void Controller::Config::validate() const {
 Controller::Controller(const hexapod_description::RobotDescription& robot, const Config& config,
                        std::unique_ptr<StateEstimator> estimator)
     : robot_(robot),
-      config_(config),
+      config_(withGaitTable(config, robot)),
       estimator_(estimator ? std::move(estimator) : std::make_unique<GroundTruthEstimator>()),
-      gait_(config.gait, robot.numLegs()),
+      gait_(config_.gait, robot.numLegs()),
       preplanner_(config.preplanner),
       impedance_(config.impedance),
       cbc_(config.cbc, robot.total_mass, robot.base_inertia),

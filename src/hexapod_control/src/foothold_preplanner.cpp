@@ -1,17 +1,14 @@
 #include "hexapod_control/foothold_preplanner.h"
 
+#include <hexapod_description/validation.h>
+
+#include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 namespace hexapod_control {
 
 void FootholdPreplanner::Config::validate() const {
-  if (!(max_step > 0.0 && max_step < 1.0)) {
-    std::ostringstream s;
-    s << "FootholdPreplanner::Config: max_step = " << max_step << " out of range (0, 1) m";
-    throw std::invalid_argument(s.str());
-  }
+  hexapod_description::validation::requireRangeOpenLow("controller.max_step", max_step, 0.0, 1.0, "m");
 }
 
 FootholdPreplanner::FootholdPreplanner(const Config& config) : config_(config) { config_.validate(); }

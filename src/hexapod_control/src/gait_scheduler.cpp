@@ -1,17 +1,13 @@
 #include "hexapod_control/gait_scheduler.h"
 
+#include <hexapod_description/validation.h>
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
+#include <string>
 
 namespace hexapod_control {
 namespace {
-[[noreturn]] void bad(const std::string& name, double value, const std::string& range) {
-  std::ostringstream s;
-  s << "GaitScheduler::Config: " << name << " = " << value << " out of range " << range;
-  throw std::invalid_argument(s.str());
-}
 double wrap01(double x) {
   x = std::fmod(x, 1.0);
   return x < 0 ? x + 1.0 : x;
@@ -19,19 +15,20 @@ double wrap01(double x) {
 }  // namespace
 
 void GaitScheduler::Config::validate(int num_legs) const {
-  if (!(swing_duration > 0.05 && swing_duration < 5.0)) bad("swing_duration", swing_duration, "(0.05, 5) s");
-  if (!(stance_duration >= 0.0 && stance_duration < 10.0)) bad("stance_duration", stance_duration, "[0, 10) s");
-  if (static_cast<int>(lift_off_phase.size()) != num_legs)
-    bad("lift_off_phase.size", static_cast<double>(lift_off_phase.size()), "= number of legs");
-  for (double p : lift_off_phase)
-    if (!(p >= 0.0 && p < 1.0)) bad("lift_off_phase[i]", p, "[0, 1)");
-  if (!(max_touchdown_wait >= 0.0 && max_touchdown_wait <= 2.0))
-    bad("max_touchdown_wait", max_touchdown_wait, "[0, 2] s");
+  using namespace hexapod_description::validation;
+  requireRangeOpenLow("gait.swing_duration", swing_duration, 0.05, 5.0, "s");
+  requireRange("gait.stance_duration", stance_duration, 0.0, 10.0, "s");
+  requireSize("gait.lift_off_phase", lift_off_phase.size(), static_cast<size_t>(num_legs));
+  for (size_t i = 0; i < lift_off_phase.size(); ++i)  // a cycle phase: [0, 1)
+    if (!(lift_off_phase[i] >= 0.0 && lift_off_phase[i] < 1.0))
+      throw hexapod_description::ParameterError("gait.lift_off_phase[" + std::to_string(i) + "]",
+                                                toText(lift_off_phase[i]), "[0, 1)");
+  requireRange("gait.max_touchdown_wait", max_touchdown_wait, 0.0, 2.0, "s");
 }
 
-std::vector<double> GaitScheduler::Config::tripodTable(int num_legs, const std::vector<int>& group_b) {
-  std::vector<double> t(num_legs, 0.0);
-  for (int i : group_b) t.at(i) = 0.5;
+std::vector<double> GaitScheduler::Config::tripodTable(const hexapod_description::RobotDescription& robot) {
+  std::vector<double> t(robot.numLegs(), 0.0);
+  for (int i : robot.tripod_groups.at(1)) t.at(i) = 0.5;
   return t;
 }
 

@@ -1,28 +1,19 @@
 #include "hexapod_control/joint_command.h"
 
-#include <sstream>
-#include <stdexcept>
+#include <hexapod_description/validation.h>
 
 namespace hexapod_control {
-namespace {
-void check(const std::string& name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream s;
-    s << "JointCommandMapper::Config: " << name << " = " << v << " out of range [" << lo << ", " << hi << "]";
-    throw std::invalid_argument(s.str());
-  }
-}
-}  // namespace
 
 void JointCommandMapper::Config::validate() const {
-  check("swing_kp", swing_kp, 0, 5000);
-  check("swing_kd", swing_kd, 0, 200);
-  check("stance_kp", stance_kp, 0, 5000);
-  check("stance_kd", stance_kd, 0, 200);
-  check("stand_up_kp", stand_up_kp, 0, 5000);
-  check("stand_up_kd", stand_up_kd, 0, 200);
-  check("damping_kd", damping_kd, 0, 200);
-  check("torque_limit", torque_limit, 0.1, 1000);
+  using hexapod_description::validation::requireRange;
+  requireRange("joints.swing_kp", swing_kp, 0.0, 5000.0, "N m/rad");
+  requireRange("joints.swing_kd", swing_kd, 0.0, 200.0, "N m s/rad");
+  requireRange("joints.stance_kp", stance_kp, 0.0, 5000.0, "N m/rad");
+  requireRange("joints.stance_kd", stance_kd, 0.0, 200.0, "N m s/rad");
+  requireRange("joints.stand_up_kp", stand_up_kp, 0.0, 5000.0, "N m/rad");
+  requireRange("joints.stand_up_kd", stand_up_kd, 0.0, 200.0, "N m s/rad");
+  requireRange("joints.damping_kd", damping_kd, 0.0, 200.0, "N m s/rad");
+  requireRange("joints.torque_limit", torque_limit, 0.1, 1000.0, "N m");
 }
 
 JointCommandMapper::JointCommandMapper(const Config& config) : config_(config) { config_.validate(); }

@@ -1,5 +1,7 @@
 #include "hexapod_control/qp_solver.h"
 
+#include <hexapod_description/validation.h>
+
 #include <eiquadprog/eiquadprog-fast.hpp>
 #include <nlopt.hpp>
 
@@ -101,7 +103,8 @@ std::unique_ptr<QpSolver> makeNloptSlsqpSolver(double xtol_rel, int max_eval) {
 std::unique_ptr<QpSolver> makeQpSolver(const std::string& name) {
   if (name == "eiquadprog") return makeEiquadprogSolver();
   if (name == "nlopt_slsqp") return makeNloptSlsqpSolver();
-  throw std::invalid_argument("unknown QP solver '" + name + "' (allowed: eiquadprog, nlopt_slsqp)");
+  hexapod_description::validation::requireOneOf("cbc.solver", name, {"eiquadprog", "nlopt_slsqp"});
+  return nullptr;  // not reached
 }
 
 }  // namespace hexapod_control

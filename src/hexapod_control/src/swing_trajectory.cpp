@@ -1,23 +1,17 @@
 #include "hexapod_control/swing_trajectory.h"
 
+#include <hexapod_description/validation.h>
+
+#include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 namespace hexapod_control {
-namespace {
-[[noreturn]] void bad(const char* cls, const std::string& name, double value, const std::string& range) {
-  std::ostringstream s;
-  s << cls << "::Config: " << name << " = " << value << " out of range " << range;
-  throw std::invalid_argument(s.str());
-}
-}  // namespace
 
 void SwingTrajectory::Config::validate() const {
-  if (!(step_height >= 0.0 && step_height <= 0.4)) bad("SwingTrajectory", "step_height", step_height, "[0, 0.4] m");
-  if (!(search_speed >= 0.0 && search_speed <= 5.0)) bad("SwingTrajectory", "search_speed", search_speed, "[0, 5] m/s");
-  if (!(max_search_depth >= 0.0 && max_search_depth <= 1.0))
-    bad("SwingTrajectory", "max_search_depth", max_search_depth, "[0, 1] m");
+  using hexapod_description::validation::requireRange;
+  requireRange("swing.step_height", step_height, 0.0, 0.4, "m");
+  requireRange("swing.search_speed", search_speed, 0.0, 5.0, "m/s");
+  requireRange("swing.max_search_depth", max_search_depth, 0.0, 1.0, "m");
 }
 
 SwingTrajectory::SwingTrajectory(const Config& config) : config_(config) { config_.validate(); }
@@ -49,8 +43,9 @@ void SwingTrajectory::evaluate(double t, Eigen::Vector3d& p, Eigen::Vector3d& v)
 
 void SwingImpedance::Config::validate() const {
   for (int k = 0; k < 3; ++k) {
-    if (!(kp[k] >= 0.0 && kp[k] <= 1e5)) bad("SwingImpedance", "kp[" + std::to_string(k) + "]", kp[k], "[0, 1e5] N/m");
-    if (!(kd[k] >= 0.0 && kd[k] <= 1e3)) bad("SwingImpedance", "kd[" + std::to_string(k) + "]", kd[k], "[0, 1e3] N s/m");
+    hexapod_description::validation::requireRange("swing.impedance_kp[" + std::to_string(k) + "]", kp[k], 0.0, 1e5, "N/m");
+    hexapod_description::validation::requireRange("swing.impedance_kd[" + std::to_string(k) + "]", kd[k], 0.0, 1e3,
+                                                  "N s/m");
   }
 }
 

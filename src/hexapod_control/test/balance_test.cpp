@@ -69,7 +69,7 @@ TEST(Cbc, TripodMeetsFeasibleDemandsAndMatchesSlsqp) {
   std::normal_distribution<double> n01(0.0, 1.0);
   int active = 0, compared = 0;
   for (int k = 0; k < 300; ++k) {
-    const auto r = feet(k % 2 ? std::vector<int>{1, 3, 5} : std::vector<int>{0, 2, 4}, 0.2 + 0.05 * (k % 3));
+    const auto r = feet(robot.tripod_groups[k % 2 ? 1 : 0], 0.2 + 0.05 * (k % 3));
     BodyState d, e;
     e.position = Vector3d(0.02 * n01(rng), 0.02 * n01(rng), 0.02 * n01(rng));
     e.velocity = Vector3d(0.1 * n01(rng), 0.1 * n01(rng), 0.05 * n01(rng));
@@ -109,7 +109,7 @@ TEST(Cbc, InfeasibleDemandSaturatesInsideTheCone) {
   CentroidalBalanceController cbc(c, robot.total_mass, robot.base_inertia);
   Vector6d b;
   b << 400, 0, 100, 0, 0, 0;  // far more push sideways than mu allows
-  const auto r = feet({0, 2, 4});
+  const auto r = feet(robot.tripod_groups[0]);
   std::vector<Vector3d> f;
   ASSERT_TRUE(cbc.solve(b, r, f));
   expectInsideConeAndBounds(f, c);
@@ -123,7 +123,7 @@ TEST(Cbc, NonFiniteInputFallsBackAndCounts) {
   Vector6d b = Vector6d::Zero();
   b[2] = std::numeric_limits<double>::quiet_NaN();
   std::vector<Vector3d> f;
-  EXPECT_FALSE(cbc.solve(b, feet({0, 2, 4}), f));
+  EXPECT_FALSE(cbc.solve(b, feet(robot.tripod_groups[0]), f));
   EXPECT_EQ(cbc.failures(), 1u);
   for (const auto& fi : f) EXPECT_NEAR(fi.z(), robot.total_mass * 9.81 / 3, 1e-9);
 }

@@ -52,7 +52,7 @@ TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
   ASSERT_EQ(c.mode(), Controller::Mode::kWalking);
   ASSERT_EQ(reqs.size(), 1u);
   EXPECT_EQ(reqs[0].swing_group, 0);
-  EXPECT_EQ(reqs[0].legs, (std::vector<int>{0, 2, 4}));
+  EXPECT_EQ(reqs[0].legs, hexapod_control::test::robot().tripod_groups[0]);
   for (size_t k = 0; k < 3; ++k) {
     const int i = reqs[0].legs[k];
     const Eigen::Vector3d nominal = s.position + c.nominalFoot(i);

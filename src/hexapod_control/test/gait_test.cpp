@@ -1,6 +1,9 @@
 // Gait scheduler: tripod phases against the hand-derived timeline, the touchdown-wait rule, stop/start,
 // and a wave-gait table as configuration.
 #include "hexapod_control/gait_scheduler.h"
+#include "test_robot.h"
+
+#include <hexapod_description/validation.h>
 
 #include <gtest/gtest.h>
 
@@ -10,11 +13,18 @@ using hexapod_control::GaitScheduler;
 
 namespace {
 const std::vector<bool> kAllLanded(6, true);
-const std::vector<int> kA{0, 2, 4}, kB{1, 3, 5};
+// the two tripods of robot.yaml
+const std::vector<int>& kA = hexapod_control::test::robot().tripod_groups[0];
+const std::vector<int>& kB = hexapod_control::test::robot().tripod_groups[1];
+GaitScheduler::Config tripodConfig() {
+  GaitScheduler::Config c;
+  c.lift_off_phase = GaitScheduler::Config::tripodTable(hexapod_control::test::robot());
+  return c;
+}
 }  // namespace
 
 TEST(GaitScheduler, TripodPhasesFollowTheTimeline) {
-  GaitScheduler::Config c;
+  GaitScheduler::Config c = tripodConfig();
   c.swing_duration = 0.4;
   c.stance_duration = 0.4;
   c.wait_for_touchdown = false;
@@ -50,7 +60,7 @@ TEST(GaitScheduler, TripodPhasesFollowTheTimeline) {
 }
 
 TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
-  GaitScheduler::Config c;
+  GaitScheduler::Config c = tripodConfig();
   c.swing_duration = 0.3;
   c.stance_duration = 0.3;
   c.max_touchdown_wait = 0.1;
@@ -62,32 +72,32 @@ TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
     for (int i : kA) landed[i] = !g.isSwing(i);
     g.update(dt, landed);
   }
-  // A's scheduled swing ended at 0.3 s; keep leg 2 "in the air": B must not lift for 0.1 s.
+  // A's scheduled swing ended at 0.3 s; keep one A leg "in the air": B must not lift for 0.1 s.
   landed = std::vector<bool>(6, true);
-  landed[2] = false;
+  landed[kA[1]] = false;
   int held = 0;
-  for (int k = 0; k < 200 && !g.isSwing(1); ++k) {
+  for (int k = 0; k < 200 && !g.isSwing(kB[0]); ++k) {
     g.update(dt, landed);
     ++held;
   }
   EXPECT_NEAR(held * dt, 0.1, 2.5 * dt);
-  EXPECT_TRUE(g.isSwing(1) && g.isSwing(3) && g.isSwing(5));
-  EXPECT_FALSE(g.isSwing(0) || g.isSwing(2) || g.isSwing(4));
+  for (int i : kB) EXPECT_TRUE(g.isSwing(i)) << i;
+  for (int i : kA) EXPECT_FALSE(g.isSwing(i)) << i;
 
   // And with every foot down, B lifts right at the event.
   GaitScheduler g2(c, 6);
   g2.setWalking(true);
   int k = 0;
-  for (; k < 1000 && !g2.isSwing(1); ++k) g2.update(dt, kAllLanded);
+  for (; k < 1000 && !g2.isSwing(kB[0]); ++k) g2.update(dt, kAllLanded);
   EXPECT_NEAR(k * dt, 0.3, 1.5 * dt);
 }
 
 TEST(GaitScheduler, StopFinishesTheSwingThenHolds) {
-  GaitScheduler::Config c;
+  GaitScheduler::Config c = tripodConfig();
   GaitScheduler g(c, 6);
   g.setWalking(true);
   g.update(0.1, kAllLanded);
-  EXPECT_TRUE(g.isSwing(0));
+  EXPECT_TRUE(g.isSwing(kA[0]));
   g.setWalking(false);
   for (int k = 0; k < 100; ++k) g.update(0.01, kAllLanded);
   for (int i = 0; i < 6; ++i) EXPECT_FALSE(g.isSwing(i));
@@ -96,11 +106,11 @@ TEST(GaitScheduler, StopFinishesTheSwingThenHolds) {
   g.setWalking(true);
   g.update(0.01, kAllLanded);
   EXPECT_EQ(g.stepCount(), steps + 1);  // B lifts at once on restart
-  EXPECT_TRUE(g.isSwing(1));
+  EXPECT_TRUE(g.isSwing(kB[0]));
 }
 
 TEST(GaitScheduler, WaveGaitIsAConfiguration) {
-  GaitScheduler::Config c;
+  GaitScheduler::Config c = tripodConfig();
   c.swing_duration = 0.2;
   c.stance_duration = 1.0;  // cycle 1.2 s, one leg at a time
   c.wait_for_touchdown = false;
@@ -121,10 +131,11 @@ TEST(GaitScheduler, WaveGaitIsAConfiguration) {
 }
 
 TEST(GaitScheduler, ValidateRejectsBadTables) {
-  GaitScheduler::Config c;
+  GaitScheduler::Config c = tripodConfig();
   c.lift_off_phase = {0, 0.5, 0};
   EXPECT_THROW(c.validate(6), std::invalid_argument);
-  c = GaitScheduler::Config();
+  c = tripodConfig();
+  EXPECT_NO_THROW(c.validate(6));
   c.swing_duration = -1;
-  EXPECT_THROW(c.validate(6), std::invalid_argument);
+  EXPECT_THROW(c.validate(6), hexapod_description::ParameterError);
 }

@@ -2,6 +2,8 @@
 // swings. The tripod trot is one table; wave or ripple gaits are other tables, not other code.
 #pragma once
 
+#include <hexapod_description/robot_description.h>
+
 #include <string>
 #include <vector>
 
@@ -18,14 +20,16 @@ class GaitScheduler {
   struct Config {
     double swing_duration = 0.3;   ///< T_sw [s]
     double stance_duration = 0.3;  ///< T_st [s]
-    /// per leg: cycle phase in [0, 1) at which the leg lifts off (tripod: A at 0, B at 0.5)
-    std::vector<double> lift_off_phase{0.0, 0.5, 0.0, 0.5, 0.0, 0.5};
+    /// per leg: cycle phase in [0, 1) at which the leg lifts off. Empty: the Controller fills in the tripod
+    /// table of the robot (tripodTable); the scheduler itself needs one entry per leg.
+    std::vector<double> lift_off_phase;
     bool wait_for_touchdown = true;  ///< the touchdown-wait rule
     double max_touchdown_wait = 0.3;  ///< [s]
-    /// Throws std::invalid_argument naming the field, its value and the allowed range.
+    /// Throws hexapod_description::ParameterError naming the field, its value and the allowed range.
     void validate(int num_legs) const;
-    /// The tripod phase table for `num_legs` legs with the two groups given.
-    static std::vector<double> tripodTable(int num_legs, const std::vector<int>& group_b);
+    /// The tripod phase table of RobotDescription::tripod_groups (robot.yaml): group A lifts off at 0,
+    /// group B at 0.5.
+    static std::vector<double> tripodTable(const hexapod_description::RobotDescription& robot);
   };
 
   GaitScheduler(const Config& config, int num_legs);

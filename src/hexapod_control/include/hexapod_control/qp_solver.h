@@ -28,7 +28,7 @@ class QpSolver {
 std::unique_ptr<QpSolver> makeEiquadprogSolver();
 /// NLopt's LD_SLSQP, a general NLP solver; slower, used as the independent cross-check.
 std::unique_ptr<QpSolver> makeNloptSlsqpSolver(double xtol_rel = 1e-10, int max_eval = 2000);
-/// "eiquadprog" or "nlopt_slsqp"; throws std::invalid_argument otherwise.
+/// "eiquadprog" or "nlopt_slsqp"; throws hexapod_description::ParameterError (cbc.solver) otherwise.
 std::unique_ptr<QpSolver> makeQpSolver(const std::string& name);
 
 }  // namespace hexapod_control

@@ -13,8 +13,9 @@
 #include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/JointCommand.h>
 #include <hexapod_msgs/LowState.h>
+#include <hexapod_description/grid.h>
 #include <hexapod_description/robot_description.h>
-#include <hexapod_description/ros/geometry_conversions.h>
+#include <hexapod_description/ros/grid_conversions.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
 #include <hexapod_msgs/FootholdRequest.h>
@@ -28,6 +29,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
+#include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
@@ -39,9 +41,23 @@
 
 namespace hexapod_control {
 
-using hexapod_description::ros_conversions::toEigen;
-using hexapod_description::ros_conversions::toPoint;
-using hexapod_description::ros_conversions::toVector3;
+namespace {
+template <typename Msg>
+Eigen::Vector3d toEigen(const Msg& m) {  // geometry_msgs Point or Vector3
+  Eigen::Vector3d v;
+  tf2::fromMsg(m, v);
+  return v;
+}
+Eigen::Quaterniond toEigen(const geometry_msgs::Quaternion& m) {
+  Eigen::Quaterniond q;
+  tf2::fromMsg(m, q);
+  return q;
+}
+geometry_msgs::Vector3 toVector3(const Eigen::Vector3d& v) {
+  geometry_msgs::Vector3 m;
+  return tf2::toMsg(v, m);
+}
+}  // namespace
 
 class TripodControllerNodelet : public nodelet::Nodelet {
  public:
@@ -51,6 +67,17 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   }
 
   void onInit() override {
+    // The nodelet loader swallows exceptions from onInit: log them, then rethrow.
+    try {
+      init();
+    } catch (const std::exception& e) {
+      NODELET_ERROR("TripodControllerNodelet: %s", e.what());
+      throw;
+    }
+  }
+
+ private:
+  void init() {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string robot_yaml, urdf_path;
@@ -103,7 +130,6 @@ class TripodControllerNodelet : public nodelet::Nodelet {
                  params_.input.c_str());
   }
 
- private:
   // ---- inputs --------------------------------------------------------------------------------------
   void onLowState(const hexapod_msgs::LowState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -192,18 +218,21 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (!controller_->applyPlan(m->step_id, legs, f)) ++plans_late_;
   }
   void onMap(const hexapod_msgs::ElevationMap::ConstPtr& m) {
+    hexapod_description::TerrainGrid grid;
+    std::string why;
+    if (!hexapod_description::fromMessage(*m, grid, &why)) {
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: rejected /elevation_map: %s", why.c_str());
+      return;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
-    map_ = m;
+    map_ = std::move(grid);
+    map_stamp_ = m->header.stamp.toSec();
+    have_map_ = true;
   }
+  /// Eq. 3 heights: the planner's lookup (bilinear, NaN unknown) on the latest map; NaN when it is too old.
   double mapHeight(double x, double y) const {  // called under mutex_ (from update())
-    if (!map_ || now_ - map_->header.stamp.toSec() > params_.elevation_map_timeout || map_->resolution <= 0)
-      return std::numeric_limits<double>::quiet_NaN();
-    const long i = static_cast<long>(std::floor((x - map_->origin.x) / map_->resolution));
-    const long j = static_cast<long>(std::floor((y - map_->origin.y) / map_->resolution));
-    if (i < 0 || j < 0 || i >= static_cast<long>(map_->rows) || j >= static_cast<long>(map_->cols))
-      return std::numeric_limits<double>::quiet_NaN();
-    const size_t k = static_cast<size_t>(i) * map_->cols + static_cast<size_t>(j);
-    return k < map_->elevation.size() ? static_cast<double>(map_->elevation[k]) : std::numeric_limits<double>::quiet_NaN();
+    if (!have_map_ || now_ - map_stamp_ > params_.elevation_map_timeout) return std::numeric_limits<double>::quiet_NaN();
+    return map_.heightAt(Eigen::Vector2d(x, y));
   }
 
   // ---- the lockstep tick ---------------------------------------------------------------------------
@@ -354,7 +383,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     m.swing_group = r.swing_group >= 0 ? static_cast<uint8_t>(r.swing_group) : 255;
     for (size_t k = 0; k < r.legs.size(); ++k) {
       m.legs.push_back(static_cast<uint8_t>(r.legs[k]));
-      m.preplanned.push_back(toPoint(r.preplanned[k]));
+      m.preplanned.push_back(tf2::toMsg(r.preplanned[k]));
     }
     m.max_adjustment = params_.max_adjustment;
     m.deadline = params_.plan_deadline;
@@ -380,19 +409,15 @@ class TripodControllerNodelet : public nodelet::Nodelet {
         any_swing = true;
         phase = std::max(phase, l.swing_phase);
       }
-      g.foot_position.push_back(toPoint(l.foot));
-      g.foot_target.push_back(toPoint(l.target));
+      g.foot_position.push_back(tf2::toMsg(l.foot));
+      g.foot_target.push_back(tf2::toMsg(l.target));
       g.force.push_back(toVector3(l.force));
     }
     g.swing_group = static_cast<uint8_t>(any_swing && group >= 0 ? group : int{hexapod_msgs::GaitState::SWING_NONE});
     g.phase = phase;
     const BodyState& b = controller_->bodyTarget();
-    g.body_target.position = toPoint(b.position);
-    const Eigen::Quaterniond q(b.rotation);
-    g.body_target.orientation.w = q.w();
-    g.body_target.orientation.x = q.x();
-    g.body_target.orientation.y = q.y();
-    g.body_target.orientation.z = q.z();
+    g.body_target.position = tf2::toMsg(b.position);
+    g.body_target.orientation = tf2::toMsg(Eigen::Quaterniond(b.rotation));
     g.body_velocity_target.linear = toVector3(b.velocity);
     g.body_velocity_target.angular = toVector3(b.angular_velocity);
     g.qp_failures = controller_->qpFailures();
@@ -431,8 +456,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       return std::atan2(legs[a].foot.y() - c.y(), legs[a].foot.x() - c.x()) <
              std::atan2(legs[b].foot.y() - c.y(), legs[b].foot.x() - c.x());
     });
-    for (int i : stance) poly.points.push_back(toPoint(legs[i].foot));
-    if (!stance.empty()) poly.points.push_back(toPoint(legs[stance.front()].foot));
+    for (int i : stance) poly.points.push_back(tf2::toMsg(legs[i].foot));
+    if (!stance.empty()) poly.points.push_back(tf2::toMsg(legs[stance.front()].foot));
     // rviz flags degenerate markers (line strips under two points, empty lists, zero-length arrows) as
     // errors: delete those instead of sending them.
     if (poly.points.size() < 2) poly.action = visualization_msgs::Marker::DELETE;
@@ -443,7 +468,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     targets.color.b = 1.0;
     targets.color.a = 1.0;
     for (const auto& l : legs)
-      if (l.mode != Controller::LegMode::kStance) targets.points.push_back(toPoint(l.target));
+      if (l.mode != Controller::LegMode::kStance) targets.points.push_back(tf2::toMsg(l.target));
     if (targets.points.empty()) targets.action = visualization_msgs::Marker::DELETE;
     arr.markers.push_back(targets);
     for (int i = 0; i < robot_.numLegs(); ++i) {
@@ -457,7 +482,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       for (int k = 0; k <= 20; ++k) {
         Eigen::Vector3d p, v;
         l.trajectory.evaluate(l.trajectory.duration() * k / 20.0, p, v);
-        traj.points.push_back(toPoint(p));
+        traj.points.push_back(tf2::toMsg(p));
       }
       arr.markers.push_back(traj);
       auto grf = base(20 + i, visualization_msgs::Marker::ARROW, "grf");
@@ -466,8 +491,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       grf.color.b = 1.0;
       grf.color.a = 1.0;
       if (l.force.norm() < 1.0) grf.action = visualization_msgs::Marker::DELETE;  // under 1 N: nothing to draw
-      grf.points.push_back(toPoint(l.foot));
-      grf.points.push_back(toPoint(l.foot + l.force / 400.0));  // 400 N per metre
+      grf.points.push_back(tf2::toMsg(l.foot));
+      grf.points.push_back(tf2::toMsg(Eigen::Vector3d(l.foot + l.force / 400.0)));  // 400 N per metre
       arr.markers.push_back(grf);
     }
     marker_pub_.publish(arr);
@@ -491,7 +516,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   sensor_msgs::Imu::ConstPtr imu_;
   hexapod_msgs::FootContactArray::ConstPtr fc_;
   nav_msgs::Odometry::ConstPtr odom_;
-  hexapod_msgs::ElevationMap::ConstPtr map_;
+  hexapod_description::TerrainGrid map_;  // the latest /elevation_map
+  double map_stamp_ = 0.0;
+  bool have_map_ = false;
   VelocityCommand cmd_;
   ros::WallTime last_low_wall_;
   bool low_stale_ = false, have_tick_ = false, initialised_ = false, pending_ = false;

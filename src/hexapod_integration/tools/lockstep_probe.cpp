@@ -1,4 +1,4 @@
-// hexapod_control_lockstep_probe: measures the real-time factor of the ROS lockstep loop (bullet_sim +
+// lockstep_probe: measures the real-time factor of the ROS lockstep loop (bullet_sim +
 // TripodControllerNodelet): after the stand-up it commands 0.2 m/s and times `~sim_seconds` of sim time
 // against the wall clock, prints `BENCH <~bench_name> rtf=...` and shuts down (required node).
 #include <geometry_msgs/Twist.h>

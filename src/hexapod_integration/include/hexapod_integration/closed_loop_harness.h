@@ -1,9 +1,10 @@
 // ROS-free closed loop: hexapod_sim::Simulator (Bullet) + hexapod_control::Controller in one process,
 // lockstep at the simulator's tick. Used by test/closed_loop_test.cpp, the hexapod_closed_loop tool and
-// the benchmark. Not part of the controller library (which must not depend on the simulator).
+// bench/closed_loop_bench.cpp. It lives here, not in hexapod_control, because the controller does not
+// depend on the simulator.
 #pragma once
 
-#include "hexapod_control/controller.h"
+#include <hexapod_control/controller.h>
 
 #include <hexapod_description/robot_description.h>
 #include <hexapod_sim/simulator.h>
@@ -12,7 +13,10 @@
 #include <functional>
 #include <string>
 
-namespace hexapod_control::harness {
+namespace hexapod_integration {
+
+using hexapod_control::Controller;
+using hexapod_control::VelocityCommand;
 
 struct Scenario {
   std::string terrain_file;          ///< hexapod_sim terrain YAML; empty = flat
@@ -60,4 +64,4 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
 /// Robot description from the installed hexapod_description share directory.
 hexapod_description::RobotDescription loadRobot(const std::string& description_dir);
 
-}  // namespace hexapod_control::harness
+}  // namespace hexapod_integration

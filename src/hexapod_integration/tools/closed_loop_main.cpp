@@ -1,7 +1,7 @@
 // hexapod_closed_loop: runs one closed-loop scenario (Bullet + controller, no ROS) and prints metrics.
 //   hexapod_closed_loop [--scenario stand|walk|turn|side|strips] [--seed N] [--vx V] [--vy V] [--wz W]
 //                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--true-heights] [--set field=value] [--trace FILE]
-#include "closed_loop_harness.h"
+#include "hexapod_integration/closed_loop_harness.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -16,11 +16,11 @@
 #define HEXAPOD_SIM_TERRAIN_DIR ""
 #endif
 
-using namespace hexapod_control;
+using namespace hexapod_integration;
 
 int main(int argc, char** argv) {
   std::string scenario = "walk", trace, desc_dir = HEXAPOD_DESCRIPTION_DIR, terrain_dir = HEXAPOD_SIM_TERRAIN_DIR;
-  harness::Scenario s;
+  Scenario s;
   s.command.vx = 0.2;
   s.duration = 15.0;
   bool vx_set = false, dur_set = false;
@@ -102,8 +102,8 @@ int main(int argc, char** argv) {
   }
   std::ofstream tr;
   if (!trace.empty()) tr.open(trace);
-  const auto robot = harness::loadRobot(desc_dir);
-  const auto r = harness::run(robot, s, [&](double t, const hexapod_sim::SimState& st, const Controller& c) {
+  const auto robot = loadRobot(desc_dir);
+  const auto r = run(robot, s, [&](double t, const hexapod_sim::SimState& st, const Controller& c) {
     if (!tr.is_open() || static_cast<long>(std::lround(t * 1000)) % 10) return;
     tr << t << ' ' << st.base_position.transpose() << ' ' << c.bodyTarget().position.transpose() << ' '
        << static_cast<int>(c.mode());

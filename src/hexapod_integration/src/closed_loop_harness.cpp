@@ -1,5 +1,6 @@
-#include "closed_loop_harness.h"
+#include "hexapod_integration/closed_loop_harness.h"
 
+#include <hexapod_description/statistics.h>
 #include <hexapod_sim/terrain.h>
 
 #include <algorithm>
@@ -9,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-namespace hexapod_control::harness {
+namespace hexapod_integration {
 namespace {
 
 double yawOf(const Eigen::Quaterniond& q) {
@@ -82,23 +83,10 @@ double legClearance(const hexapod_sim::Simulator& sim, const hexapod_description
   return best;
 }
 
-RobotState toRobotState(const hexapod_sim::SimState& st) {
-  RobotState r;
-  r.position = st.base_position;
-  r.orientation = st.base_orientation;
-  r.linear_velocity = st.base_linear_velocity;
-  r.angular_velocity = st.base_angular_velocity_world;
-  r.q = st.q;
-  r.qd = st.qd;
-  r.contacts.resize(st.feet.size());
-  for (size_t i = 0; i < st.feet.size(); ++i) {
-    r.contacts[i].in_contact = st.feet[i].in_contact;
-    r.contacts[i].normal_force = st.feet[i].normal_force;
-    r.contacts[i].point = st.feet[i].point;
-    r.contacts[i].normal = st.feet[i].normal;
-    r.contacts[i].slip_speed = st.feet[i].slip_speed;
-  }
-  return r;
+// The controller's measured state is the simulator's ground truth (the contacts are the same type).
+hexapod_control::RobotState toRobotState(const hexapod_sim::SimState& st) {
+  return {st.base_position, st.base_orientation, st.base_linear_velocity, st.base_angular_velocity_world,
+          st.q, st.qd, st.feet};
 }
 
 }  // namespace
@@ -113,7 +101,7 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   const hexapod_sim::Terrain terrain = makeTerrain(s);
   hexapod_sim::SimConfig sc;
   const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
-  sc.spawn_q = hexapod_sim::nominalStanceJointPositions(robot, s.controller.nominal_reach, depth);
+  sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
   sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
   hexapod_sim::Simulator sim(robot, terrain, sc);
   Controller ctrl(robot, s.controller);
@@ -134,7 +122,6 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   std::vector<double> tick_us;
   tick_us.reserve(static_cast<size_t>(t_end / dt) + 10);
   const auto wall0 = std::chrono::steady_clock::now();
-  hexapod_sim::JointCommandData sim_cmd;
   std::vector<bool> contact(robot.numLegs());
   std::vector<double> slip(robot.numLegs());
   std::vector<Eigen::Vector3d> cpoint(robot.numLegs());
@@ -178,15 +165,10 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
         }
       }
       const auto c0 = std::chrono::steady_clock::now();
-      const JointCommandData jc = ctrl.update(toRobotState(st), cmd, t);
+      const hexapod_description::JointCommandData jc = ctrl.update(toRobotState(st), cmd, t);
       tick_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count());
-      sim_cmd.position = jc.position;
-      sim_cmd.velocity = jc.velocity;
-      sim_cmd.effort = jc.effort;
-      sim_cmd.kp = jc.kp;
-      sim_cmd.kd = jc.kd;
       std::string why;
-      if (!sim.setCommand(sim_cmd, &why)) {
+      if (!sim.setCommand(jc, &why)) {
         res.error = "command rejected: " + why;
         break;
       }
@@ -237,11 +219,10 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   res.steps = ctrl.currentStep();
   res.final_x = sim.state().base_position.x();
   if (!tick_us.empty()) {
-    std::sort(tick_us.begin(), tick_us.end());
-    res.tick_us_median = tick_us[tick_us.size() / 2];
-    res.tick_us_p99 = tick_us[std::min(tick_us.size() - 1, static_cast<size_t>(0.99 * tick_us.size()))];
+    res.tick_us_median = hexapod_description::percentile(tick_us, 0.5);
+    res.tick_us_p99 = hexapod_description::percentile(tick_us, 0.99);
   }
   return res;
 }
 
-}  // namespace hexapod_control::harness
+}  // namespace hexapod_integration

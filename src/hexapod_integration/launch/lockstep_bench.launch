@@ -1,6 +1,6 @@
 <!-- Benchmark: bullet_sim (lockstep, as fast as possible, no camera) and the controller in one nodelet manager,
      as in the stack, + a probe that prints `BENCH control.lockstep rtf=` and ends the launch. Started by
-     hexapod_control_bench, twice: as is, and with manager:='' (the simulator in its own process, the loop over
+     closed_loop_bench, twice: as is, and with manager:='' (the simulator in its own process, the loop over
      TCP), bench_name:=control.lockstep.tcp. -->
 <launch>
   <arg name="manager" default="lockstep_manager"/>
@@ -18,7 +18,7 @@
   <include file="$(find hexapod_control)/launch/control.launch">
     <arg name="manager" value="lockstep_manager"/>
   </include>
-  <node pkg="hexapod_control" type="hexapod_control_lockstep_probe" name="lockstep_probe" output="screen" required="true">
+  <node pkg="hexapod_integration" type="lockstep_probe" name="lockstep_probe" output="screen" required="true">
     <param name="sim_seconds" value="$(arg sim_seconds)"/>
     <param name="bench_name" value="$(arg bench_name)"/>
   </node>

@@ -1,21 +1,21 @@
 // Closed loop without ROS: the controller drives hexapod_sim's Bullet simulator in-process, lockstep at
 // 1 kHz. Judged on the simulator's ground truth (body pose, contacts, slip speed) with the shared
 // hexapod_sim::WalkMetrics rules. The targets are the acceptance figures.
-#include "../tools/closed_loop_harness.h"
+#include "hexapod_integration/closed_loop_harness.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
-using namespace hexapod_control;
+using namespace hexapod_integration;
 
 namespace {
 const hexapod_description::RobotDescription& robot() {
-  static const auto r = harness::loadRobot(HEXAPOD_DESCRIPTION_DIR);
+  static const auto r = loadRobot(HEXAPOD_DESCRIPTION_DIR);
   return r;
 }
-void print(const char* name, const harness::Result& r) {
+void print(const char* name, const Result& r) {
   std::printf("[%s] fell=%d err='%s' dist_x=%.3f mean_speed=%.4f lateral=%.4f yaw_total=%.2f deg drift=%.2f deg "
               "slips=%d touchdowns=%d edge=%d stand_err=%.4f m stand_rp=%.3f deg qp_fail=%u rtf=%.1f "
               "leg_clearance=%.3f m self_collisions=%d\n",
@@ -28,11 +28,11 @@ constexpr double kDeg = M_PI / 180.0;
 }  // namespace
 
 TEST(ClosedLoop, StandsTenSeconds) {
-  harness::Scenario s;
+  Scenario s;
   s.settle_time = s.controller.stand_up_duration + 1.0 + 10.0;  // stand-up, 1 s settling, 10 s judged
   s.duration = 0.0;
   s.tail_time = 0.0;
-  const auto r = harness::run(robot(), s);
+  const auto r = run(robot(), s);
   print("stand", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
@@ -43,11 +43,11 @@ TEST(ClosedLoop, StandsTenSeconds) {
 }
 
 TEST(ClosedLoop, WalksThreeMetresOnFlat) {
-  harness::Scenario s;
+  Scenario s;
   s.command.vx = 0.2;
   s.duration = 16.0;
   s.stop_at_x = 3.0;
-  const auto r = harness::run(robot(), s);
+  const auto r = run(robot(), s);
   print("walk", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
@@ -60,11 +60,11 @@ TEST(ClosedLoop, WalksThreeMetresOnFlat) {
 }
 
 TEST(ClosedLoop, TurnsNinetyDegreesInPlace) {
-  harness::Scenario s;
+  Scenario s;
   s.command.yaw_rate = 0.5;
   s.duration = M_PI / 2 / 0.5;
   s.tail_time = 1.5;
-  const auto r = harness::run(robot(), s);
+  const auto r = run(robot(), s);
   print("turn", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
@@ -75,10 +75,10 @@ TEST(ClosedLoop, TurnsNinetyDegreesInPlace) {
 }
 
 TEST(ClosedLoop, WalksSideways) {
-  harness::Scenario s;
+  Scenario s;
   s.command.vy = 0.1;
   s.duration = 10.0;
-  const auto r = harness::run(robot(), s);
+  const auto r = run(robot(), s);
   print("side", r);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.fell);
@@ -92,13 +92,13 @@ TEST(ClosedLoop, WalksSideways) {
 TEST(ClosedLoop, CrossesTheStripsBlindOnThreeSeeds) {
   int crossed = 0;
   for (int seed : {1, 2, 3}) {
-    harness::Scenario s;
+    Scenario s;
     s.terrain_file = std::string(HEXAPOD_SIM_TERRAIN_DIR) + "/strips.yaml";
     s.seed = seed;
     s.command.vx = 0.15;
     s.duration = 30.0;
     s.stop_at_x = 3.0;  // past the first four strips
-    const auto r = harness::run(robot(), s);
+    const auto r = run(robot(), s);
     char name[32];
     std::snprintf(name, sizeof name, "strips seed %d", seed);
     print(name, r);
