@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace hexapod_control {
 namespace {
-void check(const std::string& name, double v, double lo, double hi) {
-  hexapod_description::validation::requireRange("controller." + name, v, lo, hi);
+void check(const std::string& name, double v, double lo, double hi, const std::string& unit) {
+  hexapod_description::validation::requireRange("controller." + name, v, lo, hi, unit);
 }
 double yawOf(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
 /// The configuration with the robot's tripod table when none is given.
@@ -26,18 +28,21 @@ void Controller::Config::validate() const {
   cbc.validate();
   body.validate();
   joints.validate();
-  check("nominal_reach", nominal_reach, 0.05, 1.0);
-  check("stand_up_duration", stand_up_duration, 0.0, 20.0);
-  check("contact_min_normal_z", contact_min_normal_z, 0.0, 1.0);
-  check("contact_min_force", contact_min_force, 0.0, 1000.0);
-  check("contact_debounce", contact_debounce, 0.0, 1.0);
-  check("early_touchdown_phase", early_touchdown_phase, 0.0, 1.0);
-  check("dls_lambda", dls_lambda, 0.0, 1.0);
-  check("max_vx", max_vx, 0.0, 2.0);
-  check("max_vy", max_vy, 0.0, 2.0);
-  check("max_yaw_rate", max_yaw_rate, 0.0, 5.0);
-  check("stop_delay", stop_delay, 0.0, 5.0);
-  check("teleport_distance", teleport_distance, 0.01, 100.0);
+  check("nominal_reach", nominal_reach, 0.05, 1.0, "m");
+  check("teleport_distance", teleport_distance, 0.01, 100.0, "m");
+  check("contact_min_force", contact_min_force, 0.0, 1000.0, "N");
+  check("stand_up_duration", stand_up_duration, 0.0, 20.0, "s");
+  check("stop_delay", stop_delay, 0.0, 5.0, "s");
+  // the ones in [0, 1]
+  const std::pair<const char*, double> unit_range[] = {{"contact_min_normal_z", contact_min_normal_z},
+                                                       {"contact_debounce", contact_debounce},
+                                                       {"early_touchdown_phase", early_touchdown_phase},
+                                                       {"dls_lambda", dls_lambda}};
+  for (const auto& [name, v] : unit_range) check(name, v, 0.0, 1.0, "");
+  // command limits: |vx|, |vy| [m/s] and |yaw rate| [rad/s]
+  const double limits[] = {max_vx, max_vy, max_yaw_rate}, highest[] = {2.0, 2.0, 5.0};
+  const char* limit_names[] = {"max_vx", "max_vy", "max_yaw_rate"};
+  for (int k = 0; k < 3; ++k) check(limit_names[k], limits[k], 0.0, highest[k], k < 2 ? "m/s" : "rad/s");
 }
 
 Controller::Controller(const hexapod_description::RobotDescription& robot, const Config& config,

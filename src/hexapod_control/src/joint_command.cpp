@@ -2,16 +2,19 @@
 
 #include <hexapod_description/validation.h>
 
+#include <string>
+
 namespace hexapod_control {
 
 void JointCommandMapper::Config::validate() const {
   using hexapod_description::validation::requireRange;
-  requireRange("joints.swing_kp", swing_kp, 0.0, 5000.0, "N m/rad");
-  requireRange("joints.swing_kd", swing_kd, 0.0, 200.0, "N m s/rad");
-  requireRange("joints.stance_kp", stance_kp, 0.0, 5000.0, "N m/rad");
-  requireRange("joints.stance_kd", stance_kd, 0.0, 200.0, "N m s/rad");
-  requireRange("joints.stand_up_kp", stand_up_kp, 0.0, 5000.0, "N m/rad");
-  requireRange("joints.stand_up_kd", stand_up_kd, 0.0, 200.0, "N m s/rad");
+  // every phase's PD gains share one range: kp in [0, 5000] N m/rad, kd in [0, 200] N m s/rad
+  const std::string phases[] = {"swing", "stance", "stand_up"};
+  const double kps[] = {swing_kp, stance_kp, stand_up_kp}, kds[] = {swing_kd, stance_kd, stand_up_kd};
+  for (int k = 0; k < 3; ++k) {
+    requireRange("joints." + phases[k] + "_kp", kps[k], 0.0, 5000.0, "N m/rad");
+    requireRange("joints." + phases[k] + "_kd", kds[k], 0.0, 200.0, "N m s/rad");
+  }
   requireRange("joints.damping_kd", damping_kd, 0.0, 200.0, "N m s/rad");
   requireRange("joints.torque_limit", torque_limit, 0.1, 1000.0, "N m");
 }
