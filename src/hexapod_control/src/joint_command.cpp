@@ -1,28 +1,22 @@
 #include "hexapod_control/joint_command.h"
 
-#include <sstream>
-#include <stdexcept>
+#include <hexapod_description/validation.h>
+
+#include <string>
 
 namespace hexapod_control {
-namespace {
-void check(const std::string& name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream s;
-    s << "JointCommandMapper::Config: " << name << " = " << v << " out of range [" << lo << ", " << hi << "]";
-    throw std::invalid_argument(s.str());
-  }
-}
-}  // namespace
 
 void JointCommandMapper::Config::validate() const {
-  check("swing_kp", swing_kp, 0, 5000);
-  check("swing_kd", swing_kd, 0, 200);
-  check("stance_kp", stance_kp, 0, 5000);
-  check("stance_kd", stance_kd, 0, 200);
-  check("stand_up_kp", stand_up_kp, 0, 5000);
-  check("stand_up_kd", stand_up_kd, 0, 200);
-  check("damping_kd", damping_kd, 0, 200);
-  check("torque_limit", torque_limit, 0.1, 1000);
+  using hexapod_description::validation::requireRange;
+  // every phase's PD gains share one range: kp in [0, 5000] N m/rad, kd in [0, 200] N m s/rad
+  const std::string phases[] = {"swing", "stance", "stand_up"};
+  const double kps[] = {swing_kp, stance_kp, stand_up_kp}, kds[] = {swing_kd, stance_kd, stand_up_kd};
+  for (int k = 0; k < 3; ++k) {
+    requireRange("joints." + phases[k] + "_kp", kps[k], 0.0, 5000.0, "N m/rad");
+    requireRange("joints." + phases[k] + "_kd", kds[k], 0.0, 200.0, "N m s/rad");
+  }
+  requireRange("joints.damping_kd", damping_kd, 0.0, 200.0, "N m s/rad");
+  requireRange("joints.torque_limit", torque_limit, 0.1, 1000.0, "N m");
 }
 
 JointCommandMapper::JointCommandMapper(const Config& config) : config_(config) { config_.validate(); }
