@@ -20,6 +20,7 @@
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <depend>eigen</depend>
+  <build_export_depend>gtest</build_export_depend>  <!-- ros/rostest_main.h, for the rostests of every package -->
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>gtest</test_depend>

@@ -9,6 +9,7 @@
 #include <hexapod_msgs/FootholdRequest.h>
 
 #include <geometry_msgs/Twist.h>
+#include <hexapod_description/ros/rostest_main.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/package.h>
@@ -257,14 +258,10 @@ TEST(ControlBadInput, StoppedLowStateGivesADampingCommand) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "control_bad_input_rostest");
-  ros::NodeHandle nh;
-  FakeSim s(nh);
-  sim = &s;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int rc = RUN_ALL_TESTS();
-  spinner.stop();
-  return rc;
+  return hexapod_description::runRostest(argc, argv, "control_bad_input_rostest", 2, [] {
+    ros::NodeHandle nh;
+    auto s = std::make_shared<FakeSim>(nh);
+    sim = s.get();
+    return s;
+  });
 }

@@ -11,6 +11,15 @@
 using hexapod_control::LegKinematics;
 using hexapod_control::test::robot;
 
+namespace {
+/// Joint angles drawn uniformly within the leg's URDF limits.
+Eigen::Vector3d randomAngles(const LegKinematics& k, std::mt19937& rng) {
+  Eigen::Vector3d q;
+  for (int j = 0; j < 3; ++j) q[j] = std::uniform_real_distribution<double>(k.lower()[j], k.upper()[j])(rng);
+  return q;
+}
+}  // namespace
+
 TEST(LegKinematics, ReadsLengthsFromUrdf) {
   ASSERT_EQ(robot().numLegs(), 6);
   for (const auto& leg : robot().legs) {
@@ -27,9 +36,7 @@ TEST(LegKinematics, ForwardMatchesHandDerivedPlanarFormula) {
   for (const auto& leg : robot().legs) {
     LegKinematics k(leg);
     for (int n = 0; n < 200; ++n) {
-      Eigen::Vector3d q;
-      for (int j = 0; j < 3; ++j)
-        q[j] = std::uniform_real_distribution<double>(k.lower()[j], k.upper()[j])(rng);
+      const Eigen::Vector3d q = randomAngles(k, rng);
       const double r = 0.06 + 0.15 * std::cos(q[1]) + 0.25 * std::cos(q[1] + q[2]);
       const double z = 0.15 * std::sin(q[1]) + 0.25 * std::sin(q[1] + q[2]);
       const double yaw = k.mountYaw() + q[0];
@@ -58,9 +65,7 @@ TEST(LegKinematics, IkRoundTripOverJointRanges) {
   for (const auto& leg : robot().legs) {
     LegKinematics k(leg);
     for (int n = 0; n < 2000; ++n) {
-      Eigen::Vector3d q;
-      for (int j = 0; j < 3; ++j)
-        q[j] = std::uniform_real_distribution<double>(k.lower()[j], k.upper()[j])(rng);
+      const Eigen::Vector3d q = randomAngles(k, rng);
       const Eigen::Vector3d p = k.forward(q);
       // A foot behind the hip yaw axis (possible with the thigh down and the knee folded) is the same
       // point as a yaw + pi configuration outside the hip range: the IK reports the in-front solution.
@@ -93,9 +98,7 @@ TEST(LegKinematics, JacobianMatchesFiniteDifferences) {
   for (const auto& leg : robot().legs) {
     LegKinematics k(leg);
     for (int n = 0; n < 100; ++n) {
-      Eigen::Vector3d q;
-      for (int j = 0; j < 3; ++j)
-        q[j] = std::uniform_real_distribution<double>(k.lower()[j], k.upper()[j])(rng);
+      const Eigen::Vector3d q = randomAngles(k, rng);
       const Eigen::Matrix3d j = k.jacobian(q);
       const double h = 1e-6;
       for (int c = 0; c < 3; ++c) {

@@ -24,6 +24,16 @@ void print(const char* name, const Result& r) {
               r.walk.edge_touchdowns, r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.qp_failures, r.rtf,
               r.min_leg_clearance, r.self_collision_samples);
 }
+/// Runs a scenario, prints its figures and checks what every scenario must give: no error, no fall, no
+/// self-collision.
+Result runUpright(const char* name, const Scenario& s) {
+  const Result r = run(robot(), s);
+  print(name, r);
+  EXPECT_TRUE(r.error.empty()) << name << ": " << r.error;
+  EXPECT_FALSE(r.fell) << name;
+  EXPECT_EQ(r.self_collision_samples, 0) << name;
+  return r;
+}
 constexpr double kDeg = M_PI / 180.0;
 }  // namespace
 
@@ -32,11 +42,7 @@ TEST(ClosedLoop, StandsTenSeconds) {
   s.settle_time = s.controller.stand_up_duration + 1.0 + 10.0;  // stand-up, 1 s settling, 10 s judged
   s.duration = 0.0;
   s.tail_time = 0.0;
-  const auto r = run(robot(), s);
-  print("stand", r);
-  ASSERT_TRUE(r.error.empty()) << r.error;
-  EXPECT_FALSE(r.fell);
-  EXPECT_EQ(r.self_collision_samples, 0);
+  const auto r = runUpright("stand", s);
   EXPECT_LT(r.height_err_max, 0.01);
   EXPECT_LT(r.roll_pitch_max, 1.0 * kDeg);
   EXPECT_EQ(r.qp_failures, 0u);
@@ -47,11 +53,7 @@ TEST(ClosedLoop, WalksThreeMetresOnFlat) {
   s.command.vx = 0.2;
   s.duration = 16.0;
   s.stop_at_x = 3.0;
-  const auto r = run(robot(), s);
-  print("walk", r);
-  ASSERT_TRUE(r.error.empty()) << r.error;
-  EXPECT_FALSE(r.fell);
-  EXPECT_EQ(r.self_collision_samples, 0);
+  const auto r = runUpright("walk", s);
   EXPECT_GE(r.distance_x, 2.95);
   EXPECT_NEAR(r.mean_speed, 0.2, 0.05 * 0.2);
   EXPECT_LT(r.heading_drift, 3.0 * kDeg);
@@ -64,11 +66,7 @@ TEST(ClosedLoop, TurnsNinetyDegreesInPlace) {
   s.command.yaw_rate = 0.5;
   s.duration = M_PI / 2 / 0.5;
   s.tail_time = 1.5;
-  const auto r = run(robot(), s);
-  print("turn", r);
-  ASSERT_TRUE(r.error.empty()) << r.error;
-  EXPECT_FALSE(r.fell);
-  EXPECT_EQ(r.self_collision_samples, 0);
+  const auto r = runUpright("turn", s);
   EXPECT_NEAR(r.yaw_change_total, M_PI / 2, 5.0 * kDeg);
   EXPECT_LT(r.distance, 0.1);
   EXPECT_EQ(r.walk.slips, 0);
@@ -78,11 +76,7 @@ TEST(ClosedLoop, WalksSideways) {
   Scenario s;
   s.command.vy = 0.1;
   s.duration = 10.0;
-  const auto r = run(robot(), s);
-  print("side", r);
-  ASSERT_TRUE(r.error.empty()) << r.error;
-  EXPECT_FALSE(r.fell);
-  EXPECT_EQ(r.self_collision_samples, 0);
+  const auto r = runUpright("side", s);
   EXPECT_NEAR(r.mean_speed, 0.1, 0.05 * 0.1);
   EXPECT_LT(std::abs(r.lateral_speed), 0.01);
   EXPECT_LT(r.heading_drift, 3.0 * kDeg);
@@ -98,13 +92,9 @@ TEST(ClosedLoop, CrossesTheStripsBlindOnThreeSeeds) {
     s.command.vx = 0.15;
     s.duration = 30.0;
     s.stop_at_x = 3.0;  // past the first four strips
-    const auto r = run(robot(), s);
     char name[32];
     std::snprintf(name, sizeof name, "strips seed %d", seed);
-    print(name, r);
-    ASSERT_TRUE(r.error.empty()) << r.error;
-    EXPECT_FALSE(r.fell) << "seed " << seed;
-    EXPECT_EQ(r.self_collision_samples, 0) << "seed " << seed;
+    const auto r = runUpright(name, s);
     EXPECT_GE(r.distance_x, 2.9) << "seed " << seed;
     crossed += !r.fell && r.distance_x >= 2.9;
   }

@@ -2,6 +2,7 @@
 #include <hexapod_msgs/LoadTerrain.h>
 
 #include <geometry_msgs/Twist.h>
+#include <hexapod_description/ros/rostest_main.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/package.h>
@@ -89,13 +90,7 @@ TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "control_strips_rostest");
-  ros::NodeHandle nh;
-  auto sub = nh.subscribe("/ground_truth/odom", 100, &onOdom);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  const int rc = RUN_ALL_TESTS();
-  spinner.stop();
-  return rc;
+  return hexapod_description::runRostest(argc, argv, "control_strips_rostest", 1, [] {
+    return std::make_shared<ros::Subscriber>(ros::NodeHandle().subscribe("/ground_truth/odom", 100, &onOdom));
+  });
 }

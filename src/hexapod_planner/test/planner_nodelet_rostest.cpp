@@ -11,6 +11,7 @@
 #include <hexapod_description/ros/grid_conversions.h>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <hexapod_description/ros/rostest_main.h>
 #include <gtest/gtest.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <hexapod_msgs/FootholdPlan.h>
@@ -316,13 +317,4 @@ TEST(PlannerParams, ValidationNamesParameterValueAndRange) {
 }  // namespace
 }  // namespace hexapod_planner
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "planner_nodelet_rostest");
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  const int rc = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return rc;
-}
+int main(int argc, char** argv) { return hexapod_description::runRostest(argc, argv, "planner_nodelet_rostest"); }

@@ -17,3 +17,8 @@ ws_source_install() {
   source "$WS/install/setup.bash"
   set -u
 }
+ws_enter_install() {
+  # cd to the workspace root with its install space sourced (the scripts that run what was built).
+  cd "$WS"
+  ws_source_install
+}

@@ -3,8 +3,7 @@
 # lines, and writes them as JSON to build/bench/results.json (plus each bench's full log).
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
-cd "$WS"
-ws_source_install
+ws_enter_install
 out=build/bench
 mkdir -p "$out"
 : >"$out/bench.txt"

@@ -5,8 +5,7 @@
 #      (launch_configs/scripts/experiment.py), with snapshots and a report (build/demo/report.md).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
-cd "$WS"
-ws_source_install
+ws_enter_install
 out=build/demo
 mkdir -p "$out"
 echo "[demo] rviz snapshot of the robot model"

@@ -1,5 +1,7 @@
 // Round trip of every custom message: publish a fully populated instance, receive it through the
 // ROS master and transport (not in-process), compare field by field via serialisation.
+#include <hexapod_description/ros/rostest_main.h>
+
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -138,12 +140,13 @@ TEST(MsgRoundTrip, FootholdRequestAndPlan) {
   q.deadline = 0.05;
   roundTrip(q, "rt/foothold_request");
 
-  hexapod_msgs::FootholdPlan p;
-  p.header = q.header;
-  p.step_id = q.step_id;
-  p.swing_group = q.swing_group;
-  p.legs = q.legs;
-  p.preplanned = q.preplanned;
+  hexapod_msgs::FootholdPlan p;  // an answer to another step, so that no field echoes q by accident
+  p.header.frame_id = "odom";
+  p.header.stamp = ros::Time(12, 500);
+  p.step_id = 8;
+  p.swing_group = hexapod_msgs::FootholdRequest::GROUP_A;
+  p.legs = {0, 2, 4};
+  p.preplanned = {point(0.3, -0.28, 0), point(-0.25, 0.3, 0), point(0.1, 0.3, 0.12)};
   p.footholds = {point(0.31, -0.3, 0), point(-0.2, 0.32, 0), point(0.45, 0.3, 0.12)};
   p.cost_before = 1.0;
   p.cost_after = 0.1;
@@ -179,10 +182,4 @@ TEST(MsgRoundTrip, GaitState) {
   roundTrip(m, "rt/gait_state");
 }
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "msg_roundtrip_test");
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return hexapod_description::runRostest(argc, argv, "msg_roundtrip_test"); }

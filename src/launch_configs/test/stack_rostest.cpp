@@ -1,6 +1,8 @@
 // Full-stack rostest: simulator + controller (+ perception + planner unless ~blind) come up, the robot
 // stands, walks forward on command, and — with the planner on — every lift-off gets a plan, the
 // perception publishes maps, and the robot does not fall. Judged on the simulator's ground truth.
+#include <hexapod_description/ros/rostest_main.h>
+
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -117,10 +119,4 @@ TEST(Stack, StandsAndWalks) {
   }
 }
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "stack_rostest");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return hexapod_description::runRostest(argc, argv, "stack_rostest", 2); }
