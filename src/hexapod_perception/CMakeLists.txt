@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
-  std_srvs roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
+  std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
@@ -20,13 +20,15 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-                 diagnostic_msgs std_srvs roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
+                 diagnostic_msgs std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
   DEPENDS EIGEN3 OCTOMAP PCL)
 
 # ROS-free core: PCL filter chain, bounded OctoMap with clipped free-space carving, elevation + edges.
 add_library(${PROJECT_NAME}_core
-  src/cloud_filter.cpp src/terrain_map.cpp src/elevation_grid.cpp src/cloud_fusion.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIR}
+  src/cloud_filter.cpp src/terrain_map.cpp src/elevation_grid.cpp src/cloud_fusion.cpp
+  src/elevation_mapper.cpp)
+# hexapod_description: its header-only validation.h (ParameterError) only, no library, no roscpp.
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${hexapod_description_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR}
   ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(${PROJECT_NAME}_core PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OCTOMAP_LIBRARIES} ${PCL_COMMON_LIBRARIES}
@@ -37,9 +39,8 @@ install(TARGETS ${PROJECT_NAME}_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# ROS layer: the two nodelets (one plugin library, so they share the in-process map registry).
-add_library(${PROJECT_NAME}_nodelets
-  src/nodelets/map_registry.cpp src/nodelets/cloud_fusion_nodelet.cpp src/nodelets/elevation_map_nodelet.cpp)
+# ROS layer: ElevationMappingNodelet, the one nodelet over the core's ElevationMapper.
+add_library(${PROJECT_NAME}_nodelets src/nodelets/elevation_mapping_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
@@ -68,8 +69,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_sim_rostest ${hexapod_sim_LIBRARIES} ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_sim_rostest ${catkin_EXPORTED_TARGETS})
   add_rostest(test/perception_sim_noise.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
+  add_rostest(test/perception_sim_standalone.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
 endif()
 
 add_executable(${PROJECT_NAME}_bench bench/perception_bench.cpp)
+target_include_directories(${PROJECT_NAME}_bench PRIVATE test)  # test/support: scene, camera, OctoMap reference
 target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core Threads::Threads)
 install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

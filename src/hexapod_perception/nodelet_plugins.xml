@@ -1,10 +1,7 @@
 <library path="lib/libhexapod_perception_nodelets">
-  <class name="hexapod_perception/CloudFusionNodelet" type="hexapod_perception::CloudFusionNodelet"
+  <class name="hexapod_perception/ElevationMappingNodelet" type="hexapod_perception::ElevationMappingNodelet"
          base_class_type="nodelet::Nodelet">
-    <description>Depth clouds + TF (tf2 MessageFilter) -> filtered -> shared bounded OctoMap.</description>
-  </class>
-  <class name="hexapod_perception/ElevationMapNodelet" type="hexapod_perception::ElevationMapNodelet"
-         base_class_type="nodelet::Nodelet">
-    <description>Shared OctoMap -> /elevation_map (elevation + edge layers) centred on base_link, rviz views, ~clear_map.</description>
+    <description>Depth clouds + TF (tf2 MessageFilter) -> filtered -> bounded OctoMap owned by the nodelet ->
+      /elevation_map (elevation + edge layers) centred on base_link, rviz views, ~clear_map, /diagnostics.</description>
   </class>
 </library>

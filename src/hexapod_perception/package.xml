@@ -2,7 +2,7 @@
 <package format="2">
   <name>hexapod_perception</name>
   <version>0.1.0</version>
-  <description>Depth clouds + TF into an OctoMap, and the robot-centric elevation grid and height-difference (edge) map of paper Section 3.2, as nodelets over a ROS-free core.</description>
+  <description>Depth clouds + TF into an OctoMap, and the robot-centric elevation grid and height-difference (edge) map of paper Section 3.2 (/elevation_map, read by the planner and the controller): one nodelet (ElevationMappingNodelet) over a ROS-free core whose ElevationMapper owns the map.</description>
   <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -17,6 +17,8 @@
   <depend>diagnostic_msgs</depend>
   <depend>std_srvs</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>
+  <depend>urdfdom</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>tf2</depend>

@@ -12,7 +12,8 @@
 /// as the nodelets do); its time is reported as crop_max_ms, not counted in the latency of a
 /// cloud, but it delays the next cloud if it overruns the 33 ms gap.
 ///
-/// Part 1 compares the insertion modes offline (same clouds, no clock) to justify the default.
+/// Part 1 compares insertions offline (same clouds, no clock): the production clipped carve with its
+/// options, and OctoMap's insertPointCloud (test/support/octomap_insertion.h) as the reference.
 /// Prints BENCH lines; finishes in well under 3 minutes.
 #include <sys/resource.h>
 #include <time.h>
@@ -29,6 +30,9 @@
 #include <thread>
 #include <vector>
 
+#include <hexapod_description/statistics.h>
+
+#include "../test/support/octomap_insertion.h"
 #include "../test/support/synthetic_depth_camera.h"
 #include "hexapod_perception/cloud_fusion.h"
 #include "hexapod_perception/elevation_grid.h"
@@ -77,12 +81,8 @@ std::vector<Packed> makeClouds(int width, int height, int n) {
   return out;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  return v[k];
-}
+/// Nearest-rank quantile, 0 if there are no samples (e.g. no crop in a run).
+double quantile(const std::vector<double>& v, double q) { return v.empty() ? 0.0 : hexapod_description::percentile(v, q); }
 
 double cpuSeconds() {
   rusage u{};
@@ -142,33 +142,33 @@ const Packed& playback(const std::vector<Packed>& clouds, std::size_t k) {
 void compareModes(const char* size, const std::vector<Packed>& clouds) {
   struct Variant {
     const char* name;
-    InsertMode mode;
+    const char* insertion;  ///< test::makeTerrainMap: the production clipped carve or an OctoMap reference
     int merge;
     double voxel;
     int interleave;
   };
   const Variant variants[] = {
-      {"full_rays_raw", InsertMode::kFullRays, 0, 0.0, 1},
-      {"full_rays", InsertMode::kFullRays, 0, 0.02, 1},
-      {"discretized", InsertMode::kDiscretized, 0, 0.02, 1},
-      {"clipped_carve", InsertMode::kClippedCarve, 0, 0.02, 1},
-      {"clipped_carve_merge8", InsertMode::kClippedCarve, 8, 0.02, 1},
-      {"clipped_carve_novoxel", InsertMode::kClippedCarve, 0, 0.0, 1},
-      {"clipped_carve_novoxel_merge8", InsertMode::kClippedCarve, 8, 0.0, 1},
-      {"clipped_carve_novoxel_merge8_interleave2", InsertMode::kClippedCarve, 8, 0.0, 2},
-      {"clipped_carve_novoxel_merge8_interleave3", InsertMode::kClippedCarve, 8, 0.0, 3},
+      {"full_rays_raw", "full_rays", 0, 0.0, 1},
+      {"full_rays", "full_rays", 0, 0.02, 1},
+      {"discretized", "discretized", 0, 0.02, 1},
+      {"clipped_carve", "clipped_carve", 0, 0.02, 1},
+      {"clipped_carve_merge8", "clipped_carve", 8, 0.02, 1},
+      {"clipped_carve_novoxel", "clipped_carve", 0, 0.0, 1},
+      {"clipped_carve_novoxel_merge8", "clipped_carve", 8, 0.0, 1},
+      {"clipped_carve_novoxel_merge8_interleave2", "clipped_carve", 8, 0.0, 2},
+      {"clipped_carve_novoxel_merge8_interleave3", "clipped_carve", 8, 0.0, 3},
   };
   for (const Variant& v : variants) {
     Pipeline cfg;
-    cfg.map_config.mode = v.mode;
     cfg.map_config.merge_stop_voxels = v.merge;
     cfg.filter_config.voxel_size = v.voxel;
     cfg.map_config.carve_interleave = v.interleave;
-    TerrainMap map(cfg.map_config);
+    const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(v.insertion, cfg.map_config);
+    TerrainMap& map = *map_ptr;
     CloudFusion fusion(cfg.filter_config);
     StageTimes st;
     Cloud scratch;
-    const int n = (v.mode == InsertMode::kClippedCarve) ? 60 : 20;
+    const int n = (std::string(v.insertion) == "clipped_carve") ? 60 : 20;
     cfg.map_config.deferred_crop = true;
     for (int k = 0; k < n; ++k) {
       const Packed& p = playback(clouds, static_cast<std::size_t>(k));

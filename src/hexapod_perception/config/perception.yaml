@@ -1,10 +1,8 @@
-# hexapod_perception parameters (loaded into both nodelets' private namespaces by
+# hexapod_perception parameters (loaded into the ElevationMappingNodelet's private namespace by
 # launch/perception.launch; read and validated in include/hexapod_perception/ros/params.h).
 map_frame: odom
 robot_frame: base_link
 cloud_topic: /camera/depth/points
-map_name: default                      # key of the shared map inside the nodelet manager
-update_topic: /perception/map_updated  # cloud_fusion -> elevation_map trigger (intra-process)
 cloud_queue_size: 10                   # tf2 MessageFilter queue [clouds] = 0.33 s of TF latency at 30 Hz
 tf_wait_warn: 0.2                      # [s]
 idle_publish_rate: 2.0                 # [Hz] re-publish when the camera is silent
@@ -20,8 +18,8 @@ cloud_filter:
 
 self_filter:            # remove the robot's own legs from the clouds (the head camera sees the front legs)
   enabled: true
-  legs: [rf, rm, rr, lr, lm, lf]
-  chain: [_thigh, _shank, _foot]   # capsules thigh->shank->foot origins (TF from robot_state_publisher)
+  # capsules along each leg's thigh -> shank -> foot link origins (legs and links from
+  # hexapod_description's robot.yaml + URDF; ~urdf_path or /robot_description; TF from robot_state_publisher)
   radius: 0.04          # [m] shank 0.015, thigh 0.025, foot 0.02 + margin
   wait: 2.0             # [s] clouds are held (not fused) until the legs' TF exists, at most this long
 
@@ -32,7 +30,6 @@ terrain_map:
   clamp_min: 0.12
   clamp_max: 0.97
   occupancy_threshold: 0.5
-  insert_mode: clipped_carve   # full_rays | discretized | clipped_carve (chosen by measurement)
   carve_free_space: true
   merge_stop_voxels: 8         # stop a ray after 8 voxels already carved by others (98 % of the voxels, 44 % of the steps)
   carve_interleave: 2          # rays of every 2nd hit voxel per cloud, alternating (1 = all; bench: docs/perception.md)

@@ -13,10 +13,13 @@
 
 namespace hexapod_perception {
 
+namespace validation = hexapod_description::validation;
+using hexapod_description::ParameterError;
+
 void CloudFilterConfig::validate() const {
-  detail::requireRange("cloud_filter.min_depth", min_depth, 0.0, 10.0);
-  detail::requireRangeOpenLow("cloud_filter.max_depth", max_depth, min_depth, 20.0);
-  if (voxel_size != 0.0) detail::requireRange("cloud_filter.voxel_size", voxel_size, 0.001, 0.5);
+  validation::requireRange("cloud_filter.min_depth", min_depth, 0.0, 10.0);
+  validation::requireRangeOpenLow("cloud_filter.max_depth", max_depth, min_depth, 20.0);
+  if (voxel_size != 0.0) validation::requireRange("cloud_filter.voxel_size", voxel_size, 0.001, 0.5);
 }
 
 void unpackXYZ(const std::uint8_t* data, std::size_t num_points, std::size_t point_step,

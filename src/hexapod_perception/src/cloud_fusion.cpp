@@ -1,5 +1,7 @@
 #include "hexapod_perception/cloud_fusion.h"
 
+#include <hexapod_description/statistics.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,11 +35,7 @@ double RollingStats::mean() const {
 }
 
 double RollingStats::quantile(double q) const {
-  if (samples_.empty()) return 0.0;
-  std::vector<double> v(samples_);
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - (q > 0 ? 1 : 0));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
+  return samples_.empty() ? 0.0 : hexapod_description::percentile(samples_, q);
 }
 
 double RollingStats::max() const {

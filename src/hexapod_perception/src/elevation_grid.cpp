@@ -6,24 +6,27 @@
 
 namespace hexapod_perception {
 
+namespace validation = hexapod_description::validation;
+using hexapod_description::ParameterError;
+
 namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 }
 
 void ElevationGridConfig::validate(double map_resolution) const {
-  detail::requireRange("elevation_grid.rows", rows, 3, 2000);
-  detail::requireRange("elevation_grid.cols", cols, 3, 2000);
-  detail::requireRange("elevation_grid.resolution", resolution, map_resolution, 1.0);
+  validation::requireRange("elevation_grid.rows", rows, 3, 2000);
+  validation::requireRange("elevation_grid.cols", cols, 3, 2000);
+  validation::requireRange("elevation_grid.resolution", resolution, map_resolution, 1.0);
   const double k = resolution / map_resolution;
   if (std::abs(k - std::round(k)) > 1e-6)
-    throw ConfigError("elevation_grid.resolution", detail::toString(resolution),
-                      "an integer multiple of terrain_map.resolution = " + detail::toString(map_resolution));
-  detail::requireRange("elevation_grid.offset_ahead", offset_ahead, -5.0, 5.0);
-  detail::requireRange("elevation_grid.band_min", band_min, -5.0, 0.0);
-  detail::requireRangeOpenLow("elevation_grid.band_max", band_max, band_min, 5.0);
+    throw ParameterError("elevation_grid.resolution", validation::toText(resolution),
+                      "an integer multiple of terrain_map.resolution = " + validation::toText(map_resolution));
+  validation::requireRange("elevation_grid.offset_ahead", offset_ahead, -5.0, 5.0);
+  validation::requireRange("elevation_grid.band_min", band_min, -5.0, 0.0);
+  validation::requireRangeOpenLow("elevation_grid.band_max", band_max, band_min, 5.0);
 }
 
-void EdgeDetectorConfig::validate() const { detail::requireRange("edge_detector.radius", radius, 1, 5); }
+void EdgeDetectorConfig::validate() const { validation::requireRange("edge_detector.radius", radius, 1, 5); }
 
 bool ElevationGrid::cellOf(double x, double y, int& i, int& j) const {
   i = static_cast<int>(std::floor((x - origin_x) / resolution));

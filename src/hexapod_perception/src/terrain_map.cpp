@@ -7,6 +7,9 @@
 
 namespace hexapod_perception {
 
+namespace validation = hexapod_description::validation;
+using hexapod_description::ParameterError;
+
 namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) {
@@ -29,41 +32,25 @@ std::size_t countNodes(const BoundedOcTree& tree, const octomap::OcTreeNode* nod
 }
 }  // namespace
 
-InsertMode insertModeFromString(const std::string& name) {
-  if (name == "full_rays") return InsertMode::kFullRays;
-  if (name == "discretized") return InsertMode::kDiscretized;
-  if (name == "clipped_carve") return InsertMode::kClippedCarve;
-  throw ConfigError("terrain_map.insert_mode", name, "one of full_rays, discretized, clipped_carve");
-}
-
-std::string toString(InsertMode mode) {
-  switch (mode) {
-    case InsertMode::kFullRays: return "full_rays";
-    case InsertMode::kDiscretized: return "discretized";
-    case InsertMode::kClippedCarve: return "clipped_carve";
-  }
-  return "?";
-}
-
 void TerrainMapConfig::validate() const {
-  detail::requireRange("terrain_map.resolution", resolution, 0.005, 0.5);
-  detail::requireRange("terrain_map.prob_hit", prob_hit, 0.501, 0.999);
-  detail::requireRange("terrain_map.prob_miss", prob_miss, 0.001, 0.499);
-  detail::requireRange("terrain_map.clamp_min", clamp_min, 0.001, 0.499);
-  detail::requireRange("terrain_map.clamp_max", clamp_max, 0.501, 0.999);
-  detail::requireRange("terrain_map.occupancy_threshold", occupancy_threshold, clamp_min, clamp_max);
-  detail::requireRange("terrain_map.merge_stop_voxels", merge_stop_voxels, 0, 1000);
-  detail::requireRange("terrain_map.carve_interleave", carve_interleave, 1, 16);
-  detail::requireRange("terrain_map.max_range", max_range, 0.1, 50.0);
-  detail::requireRange("terrain_map.keep_half_size", keep_half_size, 0.5, 20.0);
-  detail::requireRange("terrain_map.band_min", band_min, -5.0, 0.0);
-  detail::requireRangeOpenLow("terrain_map.band_max", band_max, band_min, 5.0);
-  detail::requireRange("terrain_map.crop_distance", crop_distance, 0.01, keep_half_size);
-  detail::requireRange("terrain_map.crop_every", crop_every, 1, 100000);
-  detail::requireRange("terrain_map.height_gain", height_gain, 0.01, 1.0);
+  validation::requireRange("terrain_map.resolution", resolution, 0.005, 0.5);
+  validation::requireRange("terrain_map.prob_hit", prob_hit, 0.501, 0.999);
+  validation::requireRange("terrain_map.prob_miss", prob_miss, 0.001, 0.499);
+  validation::requireRange("terrain_map.clamp_min", clamp_min, 0.001, 0.499);
+  validation::requireRange("terrain_map.clamp_max", clamp_max, 0.501, 0.999);
+  validation::requireRange("terrain_map.occupancy_threshold", occupancy_threshold, clamp_min, clamp_max);
+  validation::requireRange("terrain_map.merge_stop_voxels", merge_stop_voxels, 0, 1000);
+  validation::requireRange("terrain_map.carve_interleave", carve_interleave, 1, 16);
+  validation::requireRange("terrain_map.max_range", max_range, 0.1, 50.0);
+  validation::requireRange("terrain_map.keep_half_size", keep_half_size, 0.5, 20.0);
+  validation::requireRange("terrain_map.band_min", band_min, -5.0, 0.0);
+  validation::requireRangeOpenLow("terrain_map.band_max", band_max, band_min, 5.0);
+  validation::requireRange("terrain_map.crop_distance", crop_distance, 0.01, keep_half_size);
+  validation::requireRange("terrain_map.crop_every", crop_every, 1, 100000);
+  validation::requireRange("terrain_map.height_gain", height_gain, 0.01, 1.0);
   const double cells = std::pow(2.0 * keep_half_size / resolution, 2) * (band_max - band_min) / resolution;
   if (cells > 64e6)
-    throw ConfigError("terrain_map.keep_half_size", detail::toString(keep_half_size),
+    throw ParameterError("terrain_map.keep_half_size", validation::toText(keep_half_size),
                       "small enough that the kept box holds <= 64e6 voxels at this resolution and band");
 }
 
@@ -259,7 +246,6 @@ TerrainMap::TerrainMap(const TerrainMapConfig& config) : config_(config), tree_(
   tree_.setOccupancyThres(config_.occupancy_threshold);
   hit_log_ = static_cast<float>(octomap::logodds(config_.prob_hit));
   miss_log_ = static_cast<float>(octomap::logodds(config_.prob_miss));
-  if (config_.mode != InsertMode::kClippedCarve) tree_.enableChangeDetection(true);
 }
 
 Box3 TerrainMap::keepBox(const Eigen::Vector3f& robot) const {
@@ -277,10 +263,7 @@ InsertStats TerrainMap::insert(const Cloud& points, const Eigen::Vector3f& senso
   const Box3 box = keepBox(robot);
   const auto t0 = Clock::now();
   if (!points.empty()) {
-    if (config_.mode == InsertMode::kClippedCarve)
-      insertClippedCarve(points, sensor_origin, box, stats);
-    else
-      insertOctomap(points, sensor_origin, box, stats);
+    integrate(points, sensor_origin, box, stats);
   }
   stats.insert_ms = msSince(t0);
   ++insertions_;
@@ -337,41 +320,8 @@ std::size_t TerrainMap::memoryBytes() const {
          free_bits_.capacity() * sizeof(std::uint64_t);
 }
 
-void TerrainMap::insertOctomap(const Cloud& points, const Eigen::Vector3f& sensor_origin,
-                               const Box3& box, InsertStats& stats) {
-  scan_.clear();
-  scan_.reserve(points.size());
-  for (const auto& p : points)
-    if (box.contains(p.getVector3fMap())) scan_.push_back(p.x, p.y, p.z);
-  const octomap::point3d origin(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
-  tree_.resetChangeDetection();
-  if (config_.carve_free_space) {
-    tree_.insertPointCloud(scan_, origin, config_.max_range, /*lazy_eval=*/false,
-                           /*discretize=*/config_.mode == InsertMode::kDiscretized);
-  } else {
-    for (const auto& p : scan_) tree_.updateNode(p, true);
-  }
-  // Mirror the occupancy transitions into the column index.
-  for (auto it = tree_.changedKeysBegin(); it != tree_.changedKeysEnd(); ++it) {
-    const octomap::OcTreeKey& k = it->first;
-    const octomap::OcTreeNode* n = tree_.search(k);
-    if (n != nullptr && tree_.isNodeOccupied(n))
-      columns_.insertIfAbsent(k[0], k[1], k[2], static_cast<float>(tree_.keyToCoord(k[2])));
-    else
-      columns_.remove(k[0], k[1], k[2]);
-    ++stats.free_voxels;
-  }
-  const float gain = static_cast<float>(config_.height_gain);
-  for (const auto& p : scan_) {
-    const octomap::OcTreeKey k = tree_.coordToKey(p);
-    const octomap::OcTreeNode* n = tree_.search(k);
-    if (n != nullptr && tree_.isNodeOccupied(n)) columns_.upsert(k[0], k[1], k[2], p.z(), gain);
-  }
-  stats.occupied_voxels = scan_.size();
-}
-
-void TerrainMap::insertClippedCarve(const Cloud& points, const Eigen::Vector3f& sensor_origin,
-                                    const Box3& box, InsertStats& stats) {
+void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_origin, const Box3& box,
+                           InsertStats& stats) {
   const double res = config_.resolution;
   const double inv_res = 1.0 / res;
   // 1. End points inside the kept box -> keys; the key box of this cloud's rays.

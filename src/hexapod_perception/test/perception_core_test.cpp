@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <iostream>
 #include <random>
 
 #include "hexapod_perception/cloud_fusion.h"
 #include "hexapod_perception/elevation_grid.h"
+#include "support/octomap_insertion.h"
 #include "support/synthetic_depth_camera.h"
 
 using namespace hexapod_perception;
@@ -61,11 +63,11 @@ class FlatFloor : public ::testing::TestWithParam<std::tuple<std::string, double
 
 TEST_P(FlatFloor, GivesFlatGridWithoutEdges) {
   Rig rig;
-  rig.map_config.mode = insertModeFromString(std::get<0>(GetParam()));
   Scene scene;
   scene.ground_z = std::get<1>(GetParam());
   const Eigen::Vector3d base(kBase.x(), kBase.y(), scene.ground_z + 0.25);
-  TerrainMap map(rig.map_config);
+  const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(std::get<0>(GetParam()), rig.map_config);
+  TerrainMap& map = *map_ptr;
   CloudFusion fusion(rig.filter_config);
   observe(scene, rig, base, 0.0, 5, map, fusion);
   const ElevationGrid g = grid(map, rig, base, 0.0);
@@ -97,13 +99,13 @@ class BoxScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
   Rig rig;
-  rig.map_config.mode = insertModeFromString(GetParam());
   Scene scene;
   // Off-centre so that its -y side faces the camera: the floor beside the +y side and behind the
   // box is in its shadow (unknown), the floor before the front and the -y side is seen.
   const Box box{Eigen::Vector3d(0.511, 0.093, 0.0), Eigen::Vector3d(0.747, 0.357, 0.12)};
   scene.boxes.push_back(box);
-  TerrainMap map(rig.map_config);
+  const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(GetParam(), rig.map_config);
+  TerrainMap& map = *map_ptr;
   CloudFusion fusion(rig.filter_config);
   observe(scene, rig, kBase, 0.0, 5, map, fusion);
   const ElevationGrid g = grid(map, rig, kBase, 0.0);
@@ -311,12 +313,12 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
                               std::make_pair("discretized", 1)}) {
     const char* mode = variant.first;
     Rig rig;
-    rig.map_config.mode = insertModeFromString(mode);
     rig.map_config.carve_interleave = variant.second;
     Scene with_box;
     const Box box{Eigen::Vector3d(0.45, -0.1, 0.0), Eigen::Vector3d(0.65, 0.1, 0.12)};
     with_box.boxes.push_back(box);
-    TerrainMap map(rig.map_config);
+    const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(mode, rig.map_config);
+    TerrainMap& map = *map_ptr;
     CloudFusion fusion(rig.filter_config);
     observe(with_box, rig, kBase, 0.0, 5, map, fusion);
     int i, j;
@@ -334,7 +336,8 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
     if (variant.first == std::string("clipped_carve")) clouds_to_clear[variant.second == 1 ? 0 : 1] = cleared;
     // With carving off, the stale top stays: the clearing above is the carving's doing.
     rig.map_config.carve_free_space = false;
-    TerrainMap raw(rig.map_config);
+    const std::unique_ptr<TerrainMap> raw_ptr = test::makeTerrainMap(mode, rig.map_config);
+    TerrainMap& raw = *raw_ptr;
     observe(with_box, rig, kBase, 0.0, 5, raw, fusion);
     observe(Scene(), rig, kBase, 0.0, 30, raw, fusion);
     g = grid(raw, rig, kBase, 0.0);
@@ -513,18 +516,18 @@ TEST(Config, ValidateNamesParameterValueAndRange) {
   try {
     m.validate();
     FAIL() << "no throw";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.param(), "terrain_map.resolution");
+  } catch (const hexapod_description::ParameterError& e) {
+    EXPECT_EQ(e.name(), "terrain_map.resolution");
     EXPECT_NE(std::string(e.what()).find("= 0 "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("[0.005, 0.5]"), std::string::npos) << e.what();
   }
   ElevationGridConfig g;
   g.resolution = 0.03;
-  EXPECT_THROW(g.validate(0.02), ConfigError);
+  EXPECT_THROW(g.validate(0.02), hexapod_description::ParameterError);
   g.resolution = 0.04;
   EXPECT_NO_THROW(g.validate(0.02));
   CloudFilterConfig f;
   f.max_depth = 0.05;
-  EXPECT_THROW(f.validate(), ConfigError);
-  EXPECT_THROW(insertModeFromString("fast"), ConfigError);
+  EXPECT_THROW(f.validate(), hexapod_description::ParameterError);
+  EXPECT_THROW(test::makeTerrainMap("fast", TerrainMapConfig()), hexapod_description::ParameterError);
 }

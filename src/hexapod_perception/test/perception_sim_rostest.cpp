@@ -46,11 +46,16 @@ namespace {
 
 std::mutex g_mutex;
 hexapod_msgs::ElevationMapConstPtr g_map;  // first map stamped >= the target time
+std::string g_map_publisher;               // the node (= process) that published it
 double g_target_time = 1.0;
 
-void onMap(const hexapod_msgs::ElevationMapConstPtr& msg) {
+void onMap(const ros::MessageEvent<const hexapod_msgs::ElevationMap>& event) {
   std::lock_guard<std::mutex> l(g_mutex);
-  if (!g_map && msg->header.stamp.toSec() >= g_target_time) g_map = msg;
+  const hexapod_msgs::ElevationMapConstPtr msg = event.getConstMessage();
+  if (!g_map && msg->header.stamp.toSec() >= g_target_time) {
+    g_map = msg;
+    g_map_publisher = event.getPublisherName();
+  }
 }
 
 template <typename T>
@@ -124,6 +129,19 @@ TEST(PerceptionSim, StandingBeforeStripsMatchesTruth) {
   const double stamp = map->header.stamp.toSec();
   EXPECT_LT(stamp, g_target_time + 0.1) << "the map lags the sim clock";
   EXPECT_EQ(map->header.frame_id, "odom");
+  // Each node is a process of its own: a map published by a node other than the simulator's was
+  // built from clouds and TF that crossed a process boundary.
+  const std::string expected_publisher = param<std::string>("~map_publisher", "");
+  std::string publisher;
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    publisher = g_map_publisher;
+  }
+  std::printf("/elevation_map published by %s\n", publisher.c_str());
+  EXPECT_NE(publisher, "/bullet_sim");
+  if (!expected_publisher.empty()) {
+    EXPECT_EQ(publisher, expected_publisher);
+  }
 
   geometry_msgs::TransformStamped tf_msg;
   try {

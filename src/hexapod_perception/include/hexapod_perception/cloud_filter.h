@@ -14,7 +14,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "hexapod_perception/config_error.h"
+#include <hexapod_description/validation.h>
 
 namespace hexapod_perception {
 
@@ -28,7 +28,7 @@ struct CloudFilterConfig {
   /// centroid lands in each OctoMap voxel. Off by default because TerrainMap's clipped carving
   /// already merges the points of a voxel (mean point, one ray per voxel) at lower cost (bench).
   double voxel_size = 0.0;
-  /// Throws ConfigError naming the first bad parameter.
+  /// Throws hexapod_description::ParameterError naming the first bad parameter.
   void validate() const;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 /// @file cloud_fusion.h
 /// @brief One cloud through the whole core pipeline (filter -> insert), with per-stage timings.
-///        Shared by the CloudFusionNodelet and hexapod_perception_bench so both measure the same code.
+///        The same two stages ElevationMapper::insert runs (which takes the map lock for the insertion
+///        only); used by the tests and hexapod_perception_bench on a TerrainMap of their own.
 #include <cstddef>
 #include <vector>
 
@@ -45,7 +46,7 @@ class RollingStats {
   std::size_t count() const { return samples_.size(); }
   double last() const { return last_; }
   double mean() const;
-  /// q in [0, 1] (nearest rank); 0 if empty.
+  /// q in [0, 1] (hexapod_description::percentile, nearest rank); 0 if empty.
   double quantile(double q) const;
   double max() const;
   void clear() { samples_.clear(); next_ = 0; }

@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "hexapod_perception/config_error.h"
+#include <hexapod_description/validation.h>
 #include "hexapod_perception/terrain_map.h"
 
 namespace hexapod_perception {
@@ -25,7 +25,7 @@ struct ElevationGridConfig {
   double offset_ahead = 0.3;  ///< window centre ahead of base_link along its heading [m]
   double band_min = -0.5;     ///< lowest accepted terrain height relative to base_link [m]
   double band_max = 0.2;     ///< highest accepted terrain height relative to base_link [m]
-  /// Throws ConfigError naming the first bad parameter; map_resolution checks the multiple.
+  /// Throws hexapod_description::ParameterError naming the first bad parameter; map_resolution checks the multiple.
   void validate(double map_resolution) const;
 };
 

@@ -5,16 +5,14 @@
 ///        (free-space clearing), bounded to a box around the robot, plus a column index that lets
 ///        the elevation grid be read without expanding or iterating the tree.
 ///
-/// Insertion modes (chosen by measurement, see docs/perception.md and hexapod_perception_bench):
-///  - kFullRays:      OcTree::insertPointCloud, one ray per point (octomap_server's behaviour).
-///  - kDiscretized:   OcTree::insertPointCloud(discretize = true), one ray per distinct end voxel.
-///  - kClippedCarve:  rays clipped to the kept box, traversed with a 3-D DDA in key space into a
-///                    reused dense stamp grid (de-duplication without hashing), optionally stopped
-///                    early where they merge with already carved rays, and written into the tree
-///                    in spatial order through a cached root-to-leaf path (no per-voxel descent
-///                    from the root, no per-update inner-node refresh).
-///                    Misses on voxels known to be clamped free are skipped (exact bit cache),
-///                    and with carve_interleave n a cloud casts 1/n of the rays (alternating).
+/// Insertion (the measured winner of the bench's comparison, docs/perception.md): rays clipped to the
+/// kept box, traversed with a 3-D DDA in key space into a reused dense stamp grid (de-duplication
+/// without hashing), optionally stopped early where they merge with already carved rays, and written
+/// into the tree in spatial order through a cached root-to-leaf path (no per-voxel descent from the
+/// root, no per-update inner-node refresh). Misses on voxels known to be clamped free are skipped
+/// (exact bit cache), and with carve_interleave n a cloud casts 1/n of the rays (alternating).
+/// OctoMap's own insertPointCloud (one ray per point, or per distinct end voxel) is the reference
+/// the tests and the bench compare with (test/support/octomap_insertion.h), not part of this class.
 /// The crop to the kept box runs inside insert() or, with deferred_crop, in maintain() after the
 /// caller has published the grid (off the latency path).
 #include <cstddef>
@@ -28,15 +26,9 @@
 #include <octomap/OcTree.h>
 
 #include "hexapod_perception/cloud_filter.h"
-#include "hexapod_perception/config_error.h"
+#include <hexapod_description/validation.h>
 
 namespace hexapod_perception {
-
-enum class InsertMode { kFullRays, kDiscretized, kClippedCarve };
-
-/// "full_rays" | "discretized" | "clipped_carve"; throws ConfigError otherwise.
-InsertMode insertModeFromString(const std::string& name);
-std::string toString(InsertMode mode);
 
 /// Parameters of TerrainMap. Distances in metres, heights relative to base_link's z.
 struct TerrainMapConfig {
@@ -46,22 +38,21 @@ struct TerrainMapConfig {
   double clamp_min = 0.12;   ///< lower clamping probability (bounds how long free space is remembered)
   double clamp_max = 0.97;   ///< upper clamping probability (bounds how fast obstacles can be cleared)
   double occupancy_threshold = 0.5;  ///< P above which a voxel counts as occupied
-  InsertMode mode = InsertMode::kClippedCarve;
   bool carve_free_space = true;  ///< false: hits only (like elevation_mapping's raw map)
   bool prune_on_crop = true;  ///< prune the tree after each crop (less memory, a periodic cost)
-  /// kClippedCarve only: stop walking a ray (from its end point back to the sensor) after this many
+  /// stop walking a ray (from its end point back to the sensor) after this many
   /// consecutive voxels already carved by other rays in the same cloud; 0 = walk every ray fully.
   int merge_stop_voxels = 8;
-  /// kClippedCarve only: cloud k casts the free-space rays of every carve_interleave-th hit voxel,
+  /// cloud k casts the free-space rays of every carve_interleave-th hit voxel,
   /// starting at k mod carve_interleave (consecutive clouds at 30 Hz see nearly the same scene, so
   /// n clouds together carve what one cloud carving every ray would; hits are always inserted).
   /// 1 = every ray of every cloud.
   int carve_interleave = 1;
-  /// kClippedCarve only: remember (one bit per voxel, 1 MB) which leaves are clamped free, and
+  /// remember (one bit per voxel, 1 MB) which leaves are clamped free, and
   /// skip their miss updates (which would not change them) without descending the tree. Exact:
   /// the bit is cleared by any hit on the voxel, by crop() and clear(). false = always descend.
   bool free_cache = true;
-  double max_range = 4.0;    ///< rays longer than this are clipped (kFull/kDiscretized) [m]
+  double max_range = 4.0;    ///< rays longer than this are not carved [m]
   double keep_half_size = 1.5;  ///< half edge of the x-y box kept around the robot [m]; covers the
                                 ///< 2 x 1 m window 0.3 m ahead with 0.2 m to spare
   double band_min = -0.5;    ///< lowest kept height relative to base_link [m]
@@ -73,7 +64,7 @@ struct TerrainMapConfig {
   /// has been published, in the idle time before the next cloud). false: insert() crops when due.
   bool deferred_crop = false;
   double height_gain = 0.3;  ///< weight of a new cloud's voxel centroid in a voxel's height estimate
-  /// Throws ConfigError naming the first bad parameter.
+  /// Throws hexapod_description::ParameterError naming the first bad parameter.
   void validate() const;
 };
 
@@ -82,7 +73,7 @@ struct InsertStats {
   std::size_t points = 0;          ///< end points offered
   std::size_t occupied_voxels = 0; ///< distinct voxels updated as hit
   std::size_t free_voxels = 0;     ///< distinct voxels updated as miss
-  std::size_t ray_steps = 0;       ///< voxels visited by the ray traversal (kClippedCarve)
+  std::size_t ray_steps = 0;       ///< voxels visited by the ray traversal
   bool cropped = false;            ///< the map was cropped/pruned in this call
   double insert_ms = 0.0;          ///< tree update [ms]
   double crop_ms = 0.0;            ///< crop + prune [ms] (0 if not cropped)
@@ -165,6 +156,7 @@ class BoundedOcTree : public octomap::OcTree {
 class TerrainMap {
  public:
   explicit TerrainMap(const TerrainMapConfig& config);
+  virtual ~TerrainMap() = default;
 
   /// Box of the map around `robot` [m]: x-y +- keep_half_size, z in robot.z + [band_min, band_max].
   Box3 keepBox(const Eigen::Vector3f& robot) const;
@@ -199,11 +191,15 @@ class TerrainMap {
   /// Centre of a key along one axis [m].
   double keyToCoord(std::uint16_t k) const { return tree_.keyToCoord(k); }
 
+ protected:
+  /// Updates tree and column index with the points inside `box` (the clipped carve). A test oracle
+  /// or a bench variant overrides it with another insertion; it must keep the column index's invariant.
+  virtual void integrate(const Cloud& points, const Eigen::Vector3f& sensor_origin, const Box3& box,
+                         InsertStats& stats);
+  BoundedOcTree& mutableTree() { return tree_; }
+  ColumnIndex& mutableColumns() { return columns_; }
+
  private:
-  void insertOctomap(const Cloud& points, const Eigen::Vector3f& sensor_origin, const Box3& box,
-                     InsertStats& stats);
-  void insertClippedCarve(const Cloud& points, const Eigen::Vector3f& sensor_origin,
-                          const Box3& box, InsertStats& stats);
 
   TerrainMapConfig config_;
   BoundedOcTree tree_;
@@ -214,7 +210,7 @@ class TerrainMap {
   Eigen::Vector3f last_crop_center_{0, 0, 0};
   bool cropped_once_ = false;
 
-  // Reused carve buffers (kClippedCarve).
+  // Reused carve buffers.
   std::vector<std::uint8_t> stamp_;    ///< 0 untouched, 1 free, 2 hit (this cloud)
   std::vector<std::uint32_t> slot_;    ///< index into hits_ for hit cells
   struct Hit {
@@ -247,7 +243,6 @@ class TerrainMap {
     free_bits_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
   }
   void clearFreeCache();
-  octomap::Pointcloud scan_;  ///< reused for the OctoMap modes
 };
 
 }  // namespace hexapod_perception
