@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
-  std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
+  diagnostic_updater std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
@@ -20,7 +20,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-                 diagnostic_msgs std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
+                 diagnostic_msgs diagnostic_updater std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
   DEPENDS EIGEN3 OCTOMAP PCL)
 
 # ROS-free core: PCL filter chain, bounded OctoMap with clipped free-space carving, elevation + edges.
@@ -73,6 +73,8 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 add_executable(${PROJECT_NAME}_bench bench/perception_bench.cpp)
-target_include_directories(${PROJECT_NAME}_bench PRIVATE test)  # test/support: scene, camera, OctoMap reference
-target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core Threads::Threads)
+# test/support: scene, camera, OctoMap reference; catkin: the nodelet's PointCloud2 unpacking (ros/cloud_conversions.h).
+target_include_directories(${PROJECT_NAME}_bench PRIVATE test ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
+add_dependencies(${PROJECT_NAME}_bench ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -15,6 +15,7 @@
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>std_srvs</depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>

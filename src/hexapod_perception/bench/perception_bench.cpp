@@ -23,6 +23,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -35,6 +36,7 @@
 #include "../test/support/octomap_insertion.h"
 #include "../test/support/synthetic_depth_camera.h"
 #include "hexapod_perception/cloud_fusion.h"
+#include "hexapod_perception/ros/cloud_conversions.h"
 #include "hexapod_perception/elevation_grid.h"
 
 using namespace hexapod_perception;
@@ -44,21 +46,23 @@ constexpr int kDefaultInterleave = 2;  // = config/perception.yaml terrain_map/c
 namespace {
 
 struct Packed {
-  std::vector<std::uint8_t> data;
+  sensor_msgs::PointCloud2 msg;  ///< as a camera driver publishes it: float32 x, y, z, 16-byte points
   std::size_t points = 0;
   Eigen::Isometry3f map_T_sensor;
   Eigen::Vector3f robot;
 };
 
-constexpr std::size_t kStep = 16;
-
 Packed pack(const Cloud& c, const Eigen::Isometry3d& pose, const Eigen::Vector3d& robot) {
   Packed p;
   p.points = c.size();
-  p.data.resize(c.size() * kStep);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const float xyz[3] = {c[i].x, c[i].y, c[i].z};
-    std::memcpy(&p.data[i * kStep], xyz, sizeof(xyz));
+  sensor_msgs::PointCloud2Modifier mod(p.msg);
+  mod.setPointCloud2FieldsByString(1, "xyz");
+  mod.resize(c.size());
+  sensor_msgs::PointCloud2Iterator<float> x(p.msg, "x"), y(p.msg, "y"), z(p.msg, "z");
+  for (std::size_t i = 0; i < c.size(); ++i, ++x, ++y, ++z) {
+    *x = c[i].x;
+    *y = c[i].y;
+    *z = c[i].z;
   }
   p.map_T_sensor = pose.cast<float>();
   p.robot = robot.cast<float>();
@@ -112,7 +116,8 @@ double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainM
                   StageTimes& st, std::size_t* points_out = nullptr) {
   const double c0 = threadCpuMs();
   const auto t0 = Clock::now();
-  unpackXYZ(p.data.data(), p.points, kStep, 0, 4, 8, scratch);
+  if (!ros_layer::checkCloud(p.msg).empty()) std::abort();
+  ros_layer::fromMessage(p.msg, scratch);
   const auto t1 = Clock::now();
   const FusionStats fs = fusion.process(scratch, p.map_T_sensor, p.robot, map);
   const auto t2 = Clock::now();

@@ -22,21 +22,6 @@ void CloudFilterConfig::validate() const {
   if (voxel_size != 0.0) validation::requireRange("cloud_filter.voxel_size", voxel_size, 0.001, 0.5);
 }
 
-void unpackXYZ(const std::uint8_t* data, std::size_t num_points, std::size_t point_step,
-               std::size_t x_offset, std::size_t y_offset, std::size_t z_offset, Cloud& out) {
-  out.resize(num_points);
-  out.width = static_cast<std::uint32_t>(num_points);
-  out.height = 1;
-  out.is_dense = false;
-  for (std::size_t i = 0; i < num_points; ++i) {
-    const std::uint8_t* p = data + i * point_step;
-    pcl::PointXYZ& q = out[i];
-    std::memcpy(&q.x, p + x_offset, sizeof(float));
-    std::memcpy(&q.y, p + y_offset, sizeof(float));
-    std::memcpy(&q.z, p + z_offset, sizeof(float));
-  }
-}
-
 CloudFilter::CloudFilter(const CloudFilterConfig& config)
     : config_(config),
       finite_(new Cloud),

@@ -28,17 +28,6 @@ void ElevationGridConfig::validate(double map_resolution) const {
 
 void EdgeDetectorConfig::validate() const { validation::requireRange("edge_detector.radius", radius, 1, 5); }
 
-bool ElevationGrid::cellOf(double x, double y, int& i, int& j) const {
-  i = static_cast<int>(std::floor((x - origin_x) / resolution));
-  j = static_cast<int>(std::floor((y - origin_y) / resolution));
-  return i >= 0 && i < rows && j >= 0 && j < cols;
-}
-
-std::size_t ElevationGrid::numKnown() const {
-  return static_cast<std::size_t>(
-      std::count_if(elevation.begin(), elevation.end(), [](float v) { return std::isfinite(v); }));
-}
-
 void windowOrigin(const ElevationGridConfig& c, const Eigen::Vector3d& robot, double yaw,
                   double& origin_x, double& origin_y) {
   const double cx = robot.x() + c.offset_ahead * std::cos(yaw);
@@ -51,21 +40,21 @@ void extractElevation(const TerrainMap& map, const ElevationGridConfig& c, const
                       double yaw, int margin, ElevationGrid& g) {
   double ox, oy;
   windowOrigin(c, robot, yaw, ox, oy);
-  g.rows = c.rows + 2 * margin;
-  g.cols = c.cols + 2 * margin;
-  g.resolution = c.resolution;
-  g.origin_x = ox - margin * c.resolution;
-  g.origin_y = oy - margin * c.resolution;
+  g.geometry.rows = c.rows + 2 * margin;
+  g.geometry.cols = c.cols + 2 * margin;
+  g.geometry.resolution = c.resolution;
+  g.geometry.origin.x() = ox - margin * c.resolution;
+  g.geometry.origin.y() = oy - margin * c.resolution;
   g.robot = robot;
-  g.elevation.assign(static_cast<std::size_t>(g.rows) * g.cols, kNaN);
+  g.elevation.assign(static_cast<std::size_t>(g.geometry.rows) * g.geometry.cols, kNaN);
   const double mres = map.resolution();
   const int k = static_cast<int>(std::lround(c.resolution / mres));
   // Integer voxel index of the grid origin (origin is a multiple of the map resolution).
-  const long ix0 = std::lround(g.origin_x / mres), iy0 = std::lround(g.origin_y / mres);
+  const long ix0 = std::lround(g.geometry.origin.x() / mres), iy0 = std::lround(g.geometry.origin.y() / mres);
   const float zlo = static_cast<float>(robot.z() + c.band_min), zhi = static_cast<float>(robot.z() + c.band_max);
   // Voxel z range of the band (a voxel is accepted if its refined height lies in the band).
-  for (int i = 0; i < g.rows; ++i)
-    for (int j = 0; j < g.cols; ++j) {
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
       float best = -std::numeric_limits<float>::infinity();
       for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b) {
@@ -77,48 +66,48 @@ void extractElevation(const TerrainMap& map, const ElevationGridConfig& c, const
           for (const ColumnCell& cell : *col)
             if (cell.z >= zlo && cell.z <= zhi && cell.z > best) best = cell.z;
         }
-      if (std::isfinite(best)) g.elevation[static_cast<std::size_t>(i) * g.cols + j] = best;
+      if (std::isfinite(best)) g.elevation[g.geometry.index(i, j)] = best;
     }
 }
 
 void computeEdges(const EdgeDetectorConfig& c, ElevationGrid& g) {
   g.edge.assign(g.elevation.size(), kNaN);
   const int r = c.radius;
-  for (int i = r; i < g.rows - r; ++i)
-    for (int j = r; j < g.cols - r; ++j) {
-      const float h = g.elevation[static_cast<std::size_t>(i) * g.cols + j];
+  for (int i = r; i < g.geometry.rows - r; ++i)
+    for (int j = r; j < g.geometry.cols - r; ++j) {
+      const float h = g.elevation[g.geometry.index(i, j)];
       if (!std::isfinite(h)) continue;
       float m = 0.f;
       bool known = true;
       for (int a = -r; a <= r && known; ++a)
         for (int b = -r; b <= r; ++b) {
-          const float n = g.elevation[static_cast<std::size_t>(i + a) * g.cols + (j + b)];
+          const float n = g.elevation[g.geometry.index(i + a, j + b)];
           if (!std::isfinite(n)) {
             known = false;
             break;
           }
           m = std::max(m, std::abs(n - h));
         }
-      if (known) g.edge[static_cast<std::size_t>(i) * g.cols + j] = m;
+      if (known) g.edge[g.geometry.index(i, j)] = m;
     }
 }
 
 void cropMargin(int margin, ElevationGrid& g) {
   if (margin <= 0) return;
-  const int rows = g.rows - 2 * margin, cols = g.cols - 2 * margin;
+  const int rows = g.geometry.rows - 2 * margin, cols = g.geometry.cols - 2 * margin;
   std::vector<float> e(static_cast<std::size_t>(rows) * cols), d(e.size());
   for (int i = 0; i < rows; ++i)
     for (int j = 0; j < cols; ++j) {
-      const std::size_t src = static_cast<std::size_t>(i + margin) * g.cols + (j + margin);
+      const std::size_t src = g.geometry.index(i + margin, j + margin);
       e[static_cast<std::size_t>(i) * cols + j] = g.elevation[src];
       d[static_cast<std::size_t>(i) * cols + j] = g.edge.empty() ? kNaN : g.edge[src];
     }
   g.elevation.swap(e);
   g.edge.swap(d);
-  g.rows = rows;
-  g.cols = cols;
-  g.origin_x += margin * g.resolution;
-  g.origin_y += margin * g.resolution;
+  g.geometry.rows = rows;
+  g.geometry.cols = cols;
+  g.geometry.origin.x() += margin * g.geometry.resolution;
+  g.geometry.origin.y() += margin * g.geometry.resolution;
 }
 
 void buildElevationGrid(const TerrainMap& map, const ElevationGridConfig& gc, const EdgeDetectorConfig& ec,

@@ -71,18 +71,18 @@ TEST_P(FlatFloor, GivesFlatGridWithoutEdges) {
   CloudFusion fusion(rig.filter_config);
   observe(scene, rig, base, 0.0, 5, map, fusion);
   const ElevationGrid g = grid(map, rig, base, 0.0);
-  ASSERT_EQ(g.rows, 100);
-  ASSERT_EQ(g.cols, 50);
+  ASSERT_EQ(g.geometry.rows, 100);
+  ASSERT_EQ(g.geometry.cols, 50);
   // The camera's footprint inside the window (0.07..0.9 m ahead of the camera) must be known.
   EXPECT_GT(g.numKnown(), 1000u);
   std::size_t edges_known = 0;
-  for (int i = 0; i < g.rows; ++i)
-    for (int j = 0; j < g.cols; ++j) {
-      const float h = g.at(g.elevation, i, j);
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
+      const float h = g.elevation[g.geometry.index(i, j)];
       if (std::isfinite(h)) {
         EXPECT_NEAR(h, scene.ground_z, 0.002) << "cell " << i << "," << j;
       }
-      const float e = g.at(g.edge, i, j);
+      const float e = g.edge[g.geometry.index(i, j)];
       if (std::isfinite(e)) {
         ++edges_known;
         EXPECT_LE(e, 0.004) << "spurious edge at " << i << "," << j;
@@ -109,14 +109,14 @@ TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
   CloudFusion fusion(rig.filter_config);
   observe(scene, rig, kBase, 0.0, 5, map, fusion);
   const ElevationGrid g = grid(map, rig, kBase, 0.0);
-  const double res = g.resolution;
+  const double res = g.geometry.resolution;
   std::size_t inside = 0, inside_known = 0;
-  for (int i = 0; i < g.rows; ++i)
-    for (int j = 0; j < g.cols; ++j) {
-      const double x = g.origin_x + (i + 0.5) * res, y = g.origin_y + (j + 0.5) * res;
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
+      const double x = g.geometry.origin.x() + (i + 0.5) * res, y = g.geometry.origin.y() + (j + 0.5) * res;
       const double d = distanceToBorder(box, x, y);
       const bool in_box = x > box.min.x() && x < box.max.x() && y > box.min.y() && y < box.max.y();
-      const float h = g.at(g.elevation, i, j);
+      const float h = g.elevation[g.geometry.index(i, j)];
       if (in_box && d > res) {  // cells fully inside the top
         ++inside;
         if (std::isfinite(h)) {
@@ -124,7 +124,7 @@ TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
           EXPECT_NEAR(h, 0.12, 0.002) << "box top cell " << i << "," << j;
         }
       }
-      const float e = g.at(g.edge, i, j);
+      const float e = g.edge[g.geometry.index(i, j)];
       if (std::isfinite(e) && e > 0.06) {
         // An edge cell must touch the border: its centre within 1.5 cells of the rectangle's edge.
         EXPECT_LE(d, 1.5 * res) << "edge " << e << " at " << i << "," << j << " is " << d << " m from the border";
@@ -136,12 +136,12 @@ TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
   // within +-1 cell.
   auto edgeNear = [&](double x, double y) {
     int ci, cj;
-    if (!g.cellOf(x, y, ci, cj)) return false;
+    if (!g.geometry.cellOf(Eigen::Vector2d(x, y), ci, cj)) return false;
     for (int a = -1; a <= 1; ++a)
       for (int b = -1; b <= 1; ++b) {
         const int i = ci + a, j = cj + b;
-        if (i < 0 || j < 0 || i >= g.rows || j >= g.cols) continue;
-        const float e = g.at(g.edge, i, j);
+        if (i < 0 || j < 0 || i >= g.geometry.rows || j >= g.geometry.cols) continue;
+        const float e = g.edge[g.geometry.index(i, j)];
         if (std::isfinite(e) && e > 0.06) return true;
       }
     return false;
@@ -283,15 +283,15 @@ TEST(ElevationGrid, MovingWindowKeepsWorldCellsConsistent) {
   const Eigen::Vector3d a(0.5, 0.15, 0.25), b(0.637, 0.071, 0.25);
   const ElevationGrid ga = grid(map, rig, a, 0.0), gb = grid(map, rig, b, 0.1);
   // Origins on the cell lattice.
-  for (double o : {ga.origin_x, ga.origin_y, gb.origin_x, gb.origin_y})
-    EXPECT_NEAR(o / ga.resolution, std::round(o / ga.resolution), 1e-9);
+  for (double o : {ga.geometry.origin.x(), ga.geometry.origin.y(), gb.geometry.origin.x(), gb.geometry.origin.y()})
+    EXPECT_NEAR(o / ga.geometry.resolution, std::round(o / ga.geometry.resolution), 1e-9);
   std::size_t common = 0, strip_cells = 0;
-  for (int i = 0; i < ga.rows; ++i)
-    for (int j = 0; j < ga.cols; ++j) {
-      const double x = ga.origin_x + (i + 0.5) * ga.resolution, y = ga.origin_y + (j + 0.5) * ga.resolution;
+  for (int i = 0; i < ga.geometry.rows; ++i)
+    for (int j = 0; j < ga.geometry.cols; ++j) {
+      const double x = ga.geometry.origin.x() + (i + 0.5) * ga.geometry.resolution, y = ga.geometry.origin.y() + (j + 0.5) * ga.geometry.resolution;
       int bi, bj;
-      if (!gb.cellOf(x, y, bi, bj)) continue;
-      const float ha = ga.at(ga.elevation, i, j), hb = gb.at(gb.elevation, bi, bj);
+      if (!gb.geometry.cellOf(Eigen::Vector2d(x, y), bi, bj)) continue;
+      const float ha = ga.elevation[ga.geometry.index(i, j)], hb = gb.elevation[gb.geometry.index(bi, bj)];
       ASSERT_EQ(std::isnan(ha), std::isnan(hb)) << x << "," << y;
       if (std::isnan(ha)) continue;
       ++common;
@@ -323,15 +323,15 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
     observe(with_box, rig, kBase, 0.0, 5, map, fusion);
     int i, j;
     ElevationGrid g = grid(map, rig, kBase, 0.0);
-    ASSERT_TRUE(g.cellOf(0.55, 0.0, i, j));
-    ASSERT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
+    ASSERT_TRUE(g.geometry.cellOf(Eigen::Vector2d(0.55, 0.0), i, j));
+    ASSERT_NEAR(g.elevation[g.geometry.index(i, j)], 0.12, 0.002) << mode;
     int cleared = 0;
     for (int k = 1; k <= 30; ++k) {  // box gone
       observe(Scene(), rig, kBase, 0.0, 1, map, fusion);
       g = grid(map, rig, kBase, 0.0);
-      if (cleared == 0 && std::abs(g.at(g.elevation, i, j)) <= 0.002) cleared = k;
+      if (cleared == 0 && std::abs(g.elevation[g.geometry.index(i, j)]) <= 0.002) cleared = k;
     }
-    EXPECT_NEAR(g.at(g.elevation, i, j), 0.0, 0.002) << mode << " interleave " << variant.second;
+    EXPECT_NEAR(g.elevation[g.geometry.index(i, j)], 0.0, 0.002) << mode << " interleave " << variant.second;
     EXPECT_GT(cleared, 0);
     if (variant.first == std::string("clipped_carve")) clouds_to_clear[variant.second == 1 ? 0 : 1] = cleared;
     // With carving off, the stale top stays: the clearing above is the carving's doing.
@@ -341,7 +341,7 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
     observe(with_box, rig, kBase, 0.0, 5, raw, fusion);
     observe(Scene(), rig, kBase, 0.0, 30, raw, fusion);
     g = grid(raw, rig, kBase, 0.0);
-    EXPECT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
+    EXPECT_NEAR(g.elevation[g.geometry.index(i, j)], 0.12, 0.002) << mode;
   }
   // Interleaved carving (a third of the rays per cloud) clears at most ~3x slower.
   std::printf("clouds to clear the removed box: interleave 1: %d, interleave 3: %d\n", clouds_to_clear[0],
@@ -487,9 +487,9 @@ TEST(TerrainMap, MemoryStaysBoundedOverALongWalkWithDeferredCrop) { longWalk(tru
 
 TEST(EdgeDetector, StepAndUnknownPropagation) {
   ElevationGrid g;
-  g.rows = 10;
-  g.cols = 8;
-  g.resolution = 0.02;
+  g.geometry.rows = 10;
+  g.geometry.cols = 8;
+  g.geometry.resolution = 0.02;
   g.elevation.assign(80, 0.f);
   for (int i = 5; i < 10; ++i)
     for (int j = 0; j < 8; ++j) g.elevation[i * 8 + j] = 0.1f;  // step between rows 4 and 5
@@ -497,7 +497,7 @@ TEST(EdgeDetector, StepAndUnknownPropagation) {
   computeEdges(EdgeDetectorConfig{}, g);
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 8; ++j) {
-      const float e = g.at(g.edge, i, j);
+      const float e = g.edge[g.geometry.index(i, j)];
       const bool border = i == 0 || j == 0 || i == 9 || j == 7;
       const bool near_nan = std::abs(i - 2) <= 1 && std::abs(j - 2) <= 1;
       if (border || near_nan) {

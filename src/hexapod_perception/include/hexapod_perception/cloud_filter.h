@@ -67,15 +67,6 @@ struct FilterCounts {
   std::size_t output = 0;     ///< after voxel down-sampling
 };
 
-/// Copies x,y,z of a packed float32 point buffer (sensor_msgs/PointCloud2 layout) into `out`.
-/// Keeps NaNs (removed by CloudFilter). Kept ROS-free so the benchmark measures the same code.
-/// @param data        first byte of the first point
-/// @param num_points  width*height
-/// @param point_step  bytes per point
-/// @param x_offset,y_offset,z_offset byte offsets of the float32 x, y, z fields
-void unpackXYZ(const std::uint8_t* data, std::size_t num_points, std::size_t point_step,
-               std::size_t x_offset, std::size_t y_offset, std::size_t z_offset, Cloud& out);
-
 /// The filter chain. Not thread-safe (reuses internal buffers); one instance per input stream.
 class CloudFilter {
  public:

@@ -3,15 +3,15 @@
 /// @brief Robot-centric elevation grid ("heightmap", 100x50 cells of 2 cm in paper Section 3.2) read
 ///        from the TerrainMap's column index, and the height-difference (edge) map computed from it.
 ///
-/// Grid convention (= hexapod_msgs/ElevationMap.msg): axis-aligned in the map frame, cell
-/// (i, j) covers x in [origin_x + i*res, origin_x + (i+1)*res), y likewise with j; row-major
-/// value(i, j) = layer[i*cols + j]; NaN = unknown. The origin is snapped to multiples of the
-/// resolution so a cell is the same world square whatever the robot's position.
+/// The grid is hexapod_description::TerrainGrid (its GridGeometry holds the convention: axis-aligned
+/// in the map frame, row i along x, row-major, NaN = unknown). The origin is snapped to multiples of
+/// the resolution so a cell is the same world square whatever the robot's position.
 #include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include <hexapod_description/grid.h>
 #include <hexapod_description/validation.h>
 #include "hexapod_perception/terrain_map.h"
 
@@ -36,19 +36,9 @@ struct EdgeDetectorConfig {
   void validate() const;
 };
 
-/// One extracted grid with both layers.
-struct ElevationGrid {
-  int rows = 0, cols = 0;
-  double resolution = 0.0;
-  double origin_x = 0.0, origin_y = 0.0;  ///< lower corner of cell (0,0) [m]
-  Eigen::Vector3d robot{0, 0, 0};         ///< base_link position the window was centred on [m]
-  std::vector<float> elevation;            ///< [m], NaN unknown
-  std::vector<float> edge;                 ///< [m] >= 0, NaN unknown
-  float at(const std::vector<float>& layer, int i, int j) const { return layer[i * cols + j]; }
-  /// Cell containing (x, y); false if outside.
-  bool cellOf(double x, double y, int& i, int& j) const;
-  std::size_t numKnown() const;
-};
+/// One extracted grid with both layers: the stack's one grid type (hexapod_description/grid.h), the
+/// content of hexapod_msgs/ElevationMap.
+using ElevationGrid = hexapod_description::TerrainGrid;
 
 /// Lower corner of the window centred `offset_ahead` ahead of `robot` (heading `yaw` [rad]),
 /// snapped to the cell lattice (multiples of the resolution).

@@ -7,7 +7,7 @@
 ///    deferred crop; when the camera stops, re-publishes at idle_publish_rate with the window following
 ///    the latest base_link TF (the stamp stays the newest fused cloud's, so consumers see the age).
 ///  - rviz views (coloured PointCloud2, edge OccupancyGrid, occupied-voxel MarkerArray, rate-limited),
-///    ~clear_map, /diagnostics.
+///    ~clear_map, /diagnostics (diagnostic_updater, at diagnostics_rate of wall time).
 /// Runs in any nodelet manager or standalone: the map lives in this nodelet's ElevationMapper.
 #include <algorithm>
 #include <atomic>
@@ -18,8 +18,9 @@
 #include <mutex>
 #include <sstream>
 
-#include <diagnostic_msgs/DiagnosticArray.h>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <hexapod_description/robot_description.h>
+#include <hexapod_description/ros/grid_conversions.h>
 #include <hexapod_msgs/ElevationMap.h>
 #include <message_filters/subscriber.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -39,14 +40,12 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "hexapod_perception/elevation_mapper.h"
-#include "hexapod_perception/ros/diagnostics.h"
+#include "hexapod_perception/ros/cloud_conversions.h"
 #include "hexapod_perception/ros/params.h"
 
 namespace hexapod_perception {
 
 namespace {
-using ros_layer::keyValue;
-
 const char* reasonName(tf2_ros::FilterFailureReason r) {
   switch (r) {
     case tf2_ros::filter_failure_reasons::OutTheBack: return "older than the TF buffer";
@@ -143,12 +142,16 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
     points_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("points", 2);
     edges_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("edges", 2);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/octomap/occupied", 1);
-    diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+    // Status names "hexapod_perception: cloud_fusion" / ": elevation_map", whatever process hosts the nodelet.
+    diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, "/hexapod_perception");
+    diagnostics_->setHardwareID("none");
+    diagnostics_->add("cloud_fusion", this, &ElevationMappingNodelet::fusionStatus);
+    diagnostics_->add("elevation_map", this, &ElevationMappingNodelet::mapStatus);
     clear_srv_ = pnh.advertiseService("clear_map", &ElevationMappingNodelet::onClear, this);
     idle_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / params_.idle_publish_rate),
                                      &ElevationMappingNodelet::onIdle, this);
     diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / params_.diagnostics_rate),
-                                     &ElevationMappingNodelet::publishDiagnostics, this);
+                                     [this](const ros::WallTimerEvent&) { diagnostics_->force_update(); });
     cloud_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &cloud_queue_);
     cloud_spinner_->start();
     const ElevationMapperConfig& c = params_.mapper;
@@ -189,21 +192,6 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
                           reasonName(reason), dropped);
   }
 
-  /// Byte offsets of float32 x, y, z; false if the cloud lacks them.
-  static bool xyzOffsets(const sensor_msgs::PointCloud2& msg, std::size_t off[3]) {
-    const char* names[3] = {"x", "y", "z"};
-    for (int a = 0; a < 3; ++a) {
-      bool found = false;
-      for (const auto& f : msg.fields)
-        if (f.name == names[a] && f.datatype == sensor_msgs::PointField::FLOAT32) {
-          off[a] = f.offset;
-          found = true;
-        }
-      if (!found) return false;
-    }
-    return true;
-  }
-
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
     const ros::WallTime t0 = ros::WallTime::now();
     const double tf_wait = (ros::Time::now() - msg->header.stamp).toSec();
@@ -225,17 +213,14 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
                             params_.robot_frame.c_str(), params_.map_frame.c_str(), e.what());
       map_T_robot = map_T_sensor;
     }
-    std::size_t off[3] = {0, 4, 8};
-    const std::size_t n = static_cast<std::size_t>(msg->width) * msg->height;
-    if (n > 0 && (!xyzOffsets(*msg, off) || msg->data.size() < n * msg->point_step)) {
+    const std::string bad = ros_layer::checkCloud(*msg);
+    if (!bad.empty()) {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       ++malformed_;
-      NODELET_WARN_THROTTLE(1.0, "elevation_mapping: cloud in %s lacks float32 x/y/z or is truncated; ignored",
-                            msg->header.frame_id.c_str());
+      NODELET_WARN_THROTTLE(1.0, "elevation_mapping: cloud in %s ignored: %s", msg->header.frame_id.c_str(), bad.c_str());
       return;
     }
-    if (n > 0) unpackXYZ(msg->data.data(), n, msg->point_step, off[0], off[1], off[2], cloud_);
-    else cloud_.clear();
+    ros_layer::fromMessage(*msg, cloud_);
     if (!updateSelfFilter(msg->header.stamp)) {
       // The legs' TF (robot_state_publisher) is not there yet: a leg seen now would stay in the
       // map (nothing carves a voxel the camera only sees from the front), so wait for it, at most
@@ -361,16 +346,7 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
     hexapod_msgs::ElevationMapPtr msg(new hexapod_msgs::ElevationMap);
     msg->header.frame_id = params_.map_frame;
     msg->header.stamp = stamp;
-    msg->resolution = grid.resolution;
-    msg->rows = static_cast<std::uint32_t>(grid.rows);
-    msg->cols = static_cast<std::uint32_t>(grid.cols);
-    msg->origin.x = grid.origin_x;
-    msg->origin.y = grid.origin_y;
-    msg->robot.x = robot.position.x();
-    msg->robot.y = robot.position.y();
-    msg->robot.z = robot.position.z();
-    msg->elevation = grid.elevation;
-    msg->edge = grid.edge;
+    hexapod_description::toMessage(grid, *msg);
     map_pub_.publish(hexapod_msgs::ElevationMapConstPtr(msg));
     const ros::WallTime t2 = ros::WallTime::now();
     const double latency_ms = stamp.isZero() ? 0.0 : (ros::Time::now() - stamp).toSec() * 1e3;
@@ -409,12 +385,12 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
                              "z", 1, sensor_msgs::PointField::FLOAT32, "rgb", 1, sensor_msgs::PointField::FLOAT32);
     mod.resize(g.numKnown());
     sensor_msgs::PointCloud2Iterator<float> x(*pc, "x"), y(*pc, "y"), z(*pc, "z"), rgb(*pc, "rgb");
-    for (int i = 0; i < g.rows; ++i)
-      for (int j = 0; j < g.cols; ++j) {
-        const float h = g.at(g.elevation, i, j);
+    for (int i = 0; i < g.geometry.rows; ++i)
+      for (int j = 0; j < g.geometry.cols; ++j) {
+        const float h = g.elevation[g.geometry.index(i, j)];
         if (!std::isfinite(h)) continue;
-        *x = static_cast<float>(g.origin_x + (i + 0.5) * g.resolution);
-        *y = static_cast<float>(g.origin_y + (j + 0.5) * g.resolution);
+        *x = static_cast<float>(g.geometry.origin.x() + (i + 0.5) * g.geometry.resolution);
+        *y = static_cast<float>(g.geometry.origin.y() + (j + 0.5) * g.geometry.resolution);
         *z = h;
         *rgb = jet((h - lo) / (hi - lo));
         ++x, ++y, ++z, ++rgb;
@@ -428,19 +404,19 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
     og->header.frame_id = params_.map_frame;
     og->header.stamp = stamp;
     og->info.map_load_time = stamp;
-    og->info.resolution = static_cast<float>(g.resolution);
-    og->info.width = static_cast<std::uint32_t>(g.rows);   // x
-    og->info.height = static_cast<std::uint32_t>(g.cols);  // y
-    og->info.origin.position.x = g.origin_x;
-    og->info.origin.position.y = g.origin_y;
+    og->info.resolution = static_cast<float>(g.geometry.resolution);
+    og->info.width = static_cast<std::uint32_t>(g.geometry.rows);   // x
+    og->info.height = static_cast<std::uint32_t>(g.geometry.cols);  // y
+    og->info.origin.position.x = g.geometry.origin.x();
+    og->info.origin.position.y = g.geometry.origin.y();
     og->info.origin.position.z = z;
     og->info.origin.orientation.w = 1.0;
-    og->data.assign(static_cast<std::size_t>(g.rows) * g.cols, -1);
-    for (int i = 0; i < g.rows; ++i)
-      for (int j = 0; j < g.cols; ++j) {
-        const float e = g.at(g.edge, i, j);
+    og->data.assign(static_cast<std::size_t>(g.geometry.rows) * g.geometry.cols, -1);
+    for (int i = 0; i < g.geometry.rows; ++i)
+      for (int j = 0; j < g.geometry.cols; ++j) {
+        const float e = g.edge[g.geometry.index(i, j)];
         if (std::isfinite(e))
-          og->data[static_cast<std::size_t>(j) * g.rows + i] = static_cast<std::int8_t>(std::min(100.0, e * 1000.0));
+          og->data[static_cast<std::size_t>(j) * g.geometry.rows + i] = static_cast<std::int8_t>(std::min(100.0, e * 1000.0));
       }
     edges_pub_.publish(nav_msgs::OccupancyGridConstPtr(og));
   }
@@ -481,67 +457,70 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
 
   // ---------------------------------------------------------------- diagnostics
 
-  void publishDiagnostics(const ros::WallTimerEvent&) {
-    diagnostic_msgs::DiagnosticArrayPtr arr(new diagnostic_msgs::DiagnosticArray);
-    arr->header.stamp = ros::Time::now();
+  /// Insertion health.
+  void fusionStatus(diagnostic_updater::DiagnosticStatusWrapper& st) {
     const MapSize size = mapper_->size();
     std::lock_guard<std::mutex> lock(stats_mutex_);
-    arr->status.push_back(fusionStatus(size));
-    arr->status.push_back(mapStatus());
-    diag_pub_.publish(diagnostic_msgs::DiagnosticArrayConstPtr(arr));
-  }
-
-  /// Insertion health (caller holds stats_mutex_).
-  diagnostic_msgs::DiagnosticStatus fusionStatus(const MapSize& size) {
-    diagnostic_msgs::DiagnosticStatus st;
-    st.name = "hexapod_perception: cloud_fusion";
     st.hardware_id = params_.cloud_topic;
     const double since = last_received_.isZero() ? -1.0 : (ros::WallTime::now() - last_received_).toSec();
     const bool stale = since < 0 || since > params_.stale_timeout;
     const bool new_drops = dropped_ > dropped_reported_, new_empty = empty_ > empty_reported_;
-    st.level = (stale || new_drops || new_empty || malformed_ > malformed_reported_)
-                   ? diagnostic_msgs::DiagnosticStatus::WARN
-                   : diagnostic_msgs::DiagnosticStatus::OK;
+    const bool warn = stale || new_drops || new_empty || malformed_ > malformed_reported_;
     std::ostringstream msg;
     if (stale) msg << "no cloud for " << (since < 0 ? 0.0 : since) << " s; ";
     if (new_drops) msg << (dropped_ - dropped_reported_) << " clouds dropped (no TF); ";
     if (new_empty) msg << (empty_ - empty_reported_) << " clouds empty after filtering; ";
-    if (st.level == diagnostic_msgs::DiagnosticStatus::OK) msg << "fusing";
-    st.message = msg.str();
+    if (!warn) msg << "fusing";
+    st.summary(warn ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK, msg.str());
     dropped_reported_ = dropped_;
     empty_reported_ = empty_;
     malformed_reported_ = malformed_;
-    st.values = {keyValue("clouds_received", received_), keyValue("clouds_fused", fused_), keyValue("clouds_dropped", dropped_),
-                 keyValue("clouds_empty", empty_), keyValue("clouds_malformed", malformed_),
-                 keyValue("seconds_since_cloud", since), keyValue("points_in", points_in_), keyValue("points_out", points_out_),
-                 keyValue("points_self_filtered", points_self_), keyValue("self_filter_frames_missing", self_missing_),
-                 keyValue("clouds_waiting_for_self_filter_tf", waiting_self_),
-                 keyValue("unpack_ms_median", unpack_ms_.quantile(0.5)), keyValue("filter_ms_median", filter_ms_.quantile(0.5)),
-                 keyValue("filter_ms_p95", filter_ms_.quantile(0.95)), keyValue("insert_ms_median", insert_ms_.quantile(0.5)),
-                 keyValue("insert_ms_p95", insert_ms_.quantile(0.95)), keyValue("crop_ms_max", crop_ms_.max()),
-                 keyValue("fusion_ms_p95", total_ms_.quantile(0.95)), keyValue("tf_wait_ms_median", tf_wait_ms_.quantile(0.5)),
-                 keyValue("tf_wait_ms_max", tf_wait_ms_.max()), keyValue("map_nodes", static_cast<double>(size.tree_nodes)),
-                 keyValue("map_bytes", static_cast<double>(size.bytes))};
-    return st;
+    st.add("clouds_received", received_);
+    st.add("clouds_fused", fused_);
+    st.add("clouds_dropped", dropped_);
+    st.add("clouds_empty", empty_);
+    st.add("clouds_malformed", malformed_);
+    st.add("seconds_since_cloud", since);
+    st.add("points_in", points_in_);
+    st.add("points_out", points_out_);
+    st.add("points_self_filtered", points_self_);
+    st.add("self_filter_frames_missing", self_missing_);
+    st.add("clouds_waiting_for_self_filter_tf", waiting_self_);
+    st.add("unpack_ms_median", unpack_ms_.quantile(0.5));
+    st.add("filter_ms_median", filter_ms_.quantile(0.5));
+    st.add("filter_ms_p95", filter_ms_.quantile(0.95));
+    st.add("insert_ms_median", insert_ms_.quantile(0.5));
+    st.add("insert_ms_p95", insert_ms_.quantile(0.95));
+    st.add("crop_ms_max", crop_ms_.max());
+    st.add("fusion_ms_p95", total_ms_.quantile(0.95));
+    st.add("tf_wait_ms_median", tf_wait_ms_.quantile(0.5));
+    st.add("tf_wait_ms_max", tf_wait_ms_.max());
+    st.add("map_nodes", size.tree_nodes);
+    st.add("map_bytes", size.bytes);
   }
 
-  /// Publication health (caller holds stats_mutex_).
-  diagnostic_msgs::DiagnosticStatus mapStatus() {
-    diagnostic_msgs::DiagnosticStatus st;
-    st.name = "hexapod_perception: elevation_map";
+  /// Publication health.
+  void mapStatus(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
     st.hardware_id = "/elevation_map";
     const double since = last_update_.isZero() ? -1.0 : (ros::WallTime::now() - last_update_).toSec();
-    const bool stale = since < 0 || since > params_.stale_timeout;
-    st.level = stale ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
-    st.message = stale ? "no map update for " + std::to_string(std::max(0.0, since)) + " s: re-publishing at the idle rate"
-                       : "publishing at the camera rate";
-    st.values = {keyValue("maps_published", published_), keyValue("maps_idle", idle_published_),
-                 keyValue("seconds_since_update", since), keyValue("extract_ms_median", extract_ms_.quantile(0.5)),
-                 keyValue("extract_ms_p95", extract_ms_.quantile(0.95)), keyValue("publish_ms_p95", publish_ms_.quantile(0.95)),
-                 keyValue("latency_ms_median", latency_ms_.quantile(0.5)), keyValue("latency_ms_p95", latency_ms_.quantile(0.95)),
-                 keyValue("known_fraction", known_fraction_), keyValue("clears", clears_.load()),
-                 keyValue("crops", static_cast<double>(maintain_ms_.count())), keyValue("crop_ms_max", maintain_ms_.max())};
-    return st;
+    if (since < 0 || since > params_.stale_timeout)
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "no map update for %f s: re-publishing at the idle rate",
+                  std::max(0.0, since));
+    else
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK, "publishing at the camera rate");
+    st.add("maps_published", published_);
+    st.add("maps_idle", idle_published_);
+    st.add("seconds_since_update", since);
+    st.add("extract_ms_median", extract_ms_.quantile(0.5));
+    st.add("extract_ms_p95", extract_ms_.quantile(0.95));
+    st.add("publish_ms_p95", publish_ms_.quantile(0.95));
+    st.add("latency_ms_median", latency_ms_.quantile(0.5));
+    st.add("latency_ms_p95", latency_ms_.quantile(0.95));
+    st.add("known_fraction", known_fraction_);
+    st.add("clears", clears_.load());
+    st.add("crops", maintain_ms_.count());
+    st.add("crop_ms_max", maintain_ms_.max());
   }
 
   ros_layer::PerceptionParams params_;
@@ -554,7 +533,8 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
   std::unique_ptr<Filter> filter_;
   ros::CallbackQueueInterface* publish_queue_ = nullptr;
   std::atomic<bool> publish_pending_{false};
-  ros::Publisher map_pub_, points_pub_, edges_pub_, markers_pub_, diag_pub_;
+  ros::Publisher map_pub_, points_pub_, edges_pub_, markers_pub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::ServiceServer clear_srv_;
   ros::WallTimer idle_timer_, diag_timer_;
 
