@@ -14,9 +14,11 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <hexapod_description/robot_description.h>
@@ -77,6 +79,12 @@ class FunctionCallback : public ros::CallbackInterface {
  private:
   std::function<void()> f_;
 };
+
+/// One diagnostic value per (key, number).
+void addValues(diagnostic_updater::DiagnosticStatusWrapper& st,
+               std::initializer_list<std::pair<const char*, double>> values) {
+  for (const auto& kv : values) st.add(kv.first, kv.second);
+}
 
 /// base_link heading [rad] of a map <- robot transform.
 double yawOf(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
@@ -475,28 +483,15 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
     dropped_reported_ = dropped_;
     empty_reported_ = empty_;
     malformed_reported_ = malformed_;
-    st.add("clouds_received", received_);
-    st.add("clouds_fused", fused_);
-    st.add("clouds_dropped", dropped_);
-    st.add("clouds_empty", empty_);
-    st.add("clouds_malformed", malformed_);
-    st.add("seconds_since_cloud", since);
-    st.add("points_in", points_in_);
-    st.add("points_out", points_out_);
-    st.add("points_self_filtered", points_self_);
-    st.add("self_filter_frames_missing", self_missing_);
-    st.add("clouds_waiting_for_self_filter_tf", waiting_self_);
-    st.add("unpack_ms_median", unpack_ms_.quantile(0.5));
-    st.add("filter_ms_median", filter_ms_.quantile(0.5));
-    st.add("filter_ms_p95", filter_ms_.quantile(0.95));
-    st.add("insert_ms_median", insert_ms_.quantile(0.5));
-    st.add("insert_ms_p95", insert_ms_.quantile(0.95));
-    st.add("crop_ms_max", crop_ms_.max());
-    st.add("fusion_ms_p95", total_ms_.quantile(0.95));
-    st.add("tf_wait_ms_median", tf_wait_ms_.quantile(0.5));
-    st.add("tf_wait_ms_max", tf_wait_ms_.max());
-    st.add("map_nodes", size.tree_nodes);
-    st.add("map_bytes", size.bytes);
+    addValues(st, {{"clouds_received", received_}, {"clouds_fused", fused_}, {"clouds_dropped", dropped_},
+                   {"clouds_empty", empty_}, {"clouds_malformed", malformed_}, {"seconds_since_cloud", since},
+                   {"points_in", points_in_}, {"points_out", points_out_}, {"points_self_filtered", points_self_},
+                   {"self_filter_frames_missing", self_missing_}, {"clouds_waiting_for_self_filter_tf", waiting_self_},
+                   {"unpack_ms_median", unpack_ms_.quantile(0.5)}, {"filter_ms_median", filter_ms_.quantile(0.5)},
+                   {"filter_ms_p95", filter_ms_.quantile(0.95)}, {"insert_ms_median", insert_ms_.quantile(0.5)},
+                   {"insert_ms_p95", insert_ms_.quantile(0.95)}, {"crop_ms_max", crop_ms_.max()},
+                   {"fusion_ms_p95", total_ms_.quantile(0.95)}, {"tf_wait_ms_median", tf_wait_ms_.quantile(0.5)},
+                   {"tf_wait_ms_max", tf_wait_ms_.max()}, {"map_nodes", size.tree_nodes}, {"map_bytes", size.bytes}});
   }
 
   /// Publication health.
@@ -509,18 +504,11 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
                   std::max(0.0, since));
     else
       st.summary(diagnostic_msgs::DiagnosticStatus::OK, "publishing at the camera rate");
-    st.add("maps_published", published_);
-    st.add("maps_idle", idle_published_);
-    st.add("seconds_since_update", since);
-    st.add("extract_ms_median", extract_ms_.quantile(0.5));
-    st.add("extract_ms_p95", extract_ms_.quantile(0.95));
-    st.add("publish_ms_p95", publish_ms_.quantile(0.95));
-    st.add("latency_ms_median", latency_ms_.quantile(0.5));
-    st.add("latency_ms_p95", latency_ms_.quantile(0.95));
-    st.add("known_fraction", known_fraction_);
-    st.add("clears", clears_.load());
-    st.add("crops", maintain_ms_.count());
-    st.add("crop_ms_max", maintain_ms_.max());
+    addValues(st, {{"maps_published", published_}, {"maps_idle", idle_published_}, {"seconds_since_update", since},
+                   {"extract_ms_median", extract_ms_.quantile(0.5)}, {"extract_ms_p95", extract_ms_.quantile(0.95)},
+                   {"publish_ms_p95", publish_ms_.quantile(0.95)}, {"latency_ms_median", latency_ms_.quantile(0.5)},
+                   {"latency_ms_p95", latency_ms_.quantile(0.95)}, {"known_fraction", known_fraction_},
+                   {"clears", clears_.load()}, {"crops", maintain_ms_.count()}, {"crop_ms_max", maintain_ms_.max()}});
   }
 
   ros_layer::PerceptionParams params_;

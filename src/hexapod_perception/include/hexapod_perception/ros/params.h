@@ -4,7 +4,9 @@
 ///        pattern). ElevationMappingNodelet calls loadParams() once on its private handle
 ///        (config/perception.yaml); every value is validated and a bad one throws
 ///        hexapod_description::ParameterError naming the parameter, its value and the allowed range.
+#include <initializer_list>
 #include <string>
+#include <utility>
 
 #include <hexapod_description/ros/param_reader.h>
 #include <ros/node_handle.h>
@@ -34,6 +36,12 @@ struct PerceptionParams {
   double self_filter_wait = 2.0;           ///< [s] hold clouds this long after the first one for the legs' TF
 };
 
+/// Reads each `prefix + name` into its field, keeping the field's value when the parameter is unset.
+template <typename T>
+void readAll(const ros::NodeHandle& nh, const std::string& prefix, std::initializer_list<std::pair<const char*, T*>> fields) {
+  for (const auto& f : fields) *f.second = hexapod_description::ros_params::read(nh, prefix + f.first, *f.second);
+}
+
 /// Reads all parameters below `nh` (private handle) over the defaults and validates them.
 inline PerceptionParams loadParams(const ros::NodeHandle& nh) {
   using hexapod_description::ros_params::read;
@@ -56,41 +64,26 @@ inline PerceptionParams loadParams(const ros::NodeHandle& nh) {
   p.self_filter_radius = readInRange(nh, "self_filter/radius", p.self_filter_radius, 0.0, 0.3, "m");
   p.self_filter_wait = readInRange(nh, "self_filter/wait", p.self_filter_wait, 0.0, 60.0, "s");
 
-  // The core's ranges live in its validate(); here the values are only read.
+  // The core's ranges live in ElevationMapperConfig::validate(); here the values are only read.
   CloudFilterConfig& f = p.mapper.filter;
-  f.min_depth = read(nh, "cloud_filter/min_depth", f.min_depth);
-  f.max_depth = read(nh, "cloud_filter/max_depth", f.max_depth);
-  f.voxel_size = read(nh, "cloud_filter/voxel_size", f.voxel_size);
-
+  readAll<double>(nh, "cloud_filter/", {{"min_depth", &f.min_depth}, {"max_depth", &f.max_depth},
+                                        {"voxel_size", &f.voxel_size}});
   TerrainMapConfig& m = p.mapper.map;
-  m.resolution = read(nh, "terrain_map/resolution", m.resolution);
-  m.prob_hit = read(nh, "terrain_map/prob_hit", m.prob_hit);
-  m.prob_miss = read(nh, "terrain_map/prob_miss", m.prob_miss);
-  m.clamp_min = read(nh, "terrain_map/clamp_min", m.clamp_min);
-  m.clamp_max = read(nh, "terrain_map/clamp_max", m.clamp_max);
-  m.occupancy_threshold = read(nh, "terrain_map/occupancy_threshold", m.occupancy_threshold);
-  m.carve_free_space = read(nh, "terrain_map/carve_free_space", m.carve_free_space);
-  m.merge_stop_voxels = read(nh, "terrain_map/merge_stop_voxels", m.merge_stop_voxels);
-  m.carve_interleave = read(nh, "terrain_map/carve_interleave", m.carve_interleave);
-  m.free_cache = read(nh, "terrain_map/free_cache", m.free_cache);
-  m.max_range = read(nh, "terrain_map/max_range", m.max_range);
-  m.keep_half_size = read(nh, "terrain_map/keep_half_size", m.keep_half_size);
-  m.band_min = read(nh, "terrain_map/band_min", m.band_min);
-  m.band_max = read(nh, "terrain_map/band_max", m.band_max);
-  m.crop_distance = read(nh, "terrain_map/crop_distance", m.crop_distance);
-  m.crop_every = read(nh, "terrain_map/crop_every", m.crop_every);
-  m.deferred_crop = read(nh, "terrain_map/deferred_crop", m.deferred_crop);
-  m.prune_on_crop = read(nh, "terrain_map/prune_on_crop", m.prune_on_crop);
-  m.height_gain = read(nh, "terrain_map/height_gain", m.height_gain);
-
+  readAll<double>(nh, "terrain_map/",
+                  {{"resolution", &m.resolution}, {"prob_hit", &m.prob_hit}, {"prob_miss", &m.prob_miss},
+                   {"clamp_min", &m.clamp_min}, {"clamp_max", &m.clamp_max},
+                   {"occupancy_threshold", &m.occupancy_threshold}, {"max_range", &m.max_range},
+                   {"keep_half_size", &m.keep_half_size}, {"band_min", &m.band_min}, {"band_max", &m.band_max},
+                   {"crop_distance", &m.crop_distance}, {"height_gain", &m.height_gain}});
+  readAll<int>(nh, "terrain_map/", {{"merge_stop_voxels", &m.merge_stop_voxels},
+                                    {"carve_interleave", &m.carve_interleave}, {"crop_every", &m.crop_every}});
+  readAll<bool>(nh, "terrain_map/", {{"carve_free_space", &m.carve_free_space}, {"free_cache", &m.free_cache},
+                                     {"deferred_crop", &m.deferred_crop}, {"prune_on_crop", &m.prune_on_crop}});
   ElevationGridConfig& g = p.mapper.grid;
-  g.rows = read(nh, "elevation_grid/rows", g.rows);
-  g.cols = read(nh, "elevation_grid/cols", g.cols);
-  g.resolution = read(nh, "elevation_grid/resolution", g.resolution);
-  g.offset_ahead = read(nh, "elevation_grid/offset_ahead", g.offset_ahead);
-  g.band_min = read(nh, "elevation_grid/band_min", g.band_min);
-  g.band_max = read(nh, "elevation_grid/band_max", g.band_max);
-  p.mapper.edge.radius = read(nh, "edge_detector/radius", p.mapper.edge.radius);
+  readAll<int>(nh, "elevation_grid/", {{"rows", &g.rows}, {"cols", &g.cols}});
+  readAll<double>(nh, "elevation_grid/", {{"resolution", &g.resolution}, {"offset_ahead", &g.offset_ahead},
+                                          {"band_min", &g.band_min}, {"band_max", &g.band_max}});
+  readAll<int>(nh, "edge_detector/", {{"radius", &p.mapper.edge.radius}});
   p.mapper.validate();
   return p;
 }
