@@ -7,9 +7,12 @@
 #include <memory>
 #include <iostream>
 #include <random>
+#include <thread>
+#include <atomic>
 
 #include "hexapod_perception/cloud_fusion.h"
 #include "hexapod_perception/elevation_grid.h"
+#include "hexapod_perception/elevation_mapper.h"
 #include "support/octomap_insertion.h"
 #include "support/synthetic_depth_camera.h"
 
@@ -508,6 +511,82 @@ TEST(EdgeDetector, StepAndUnknownPropagation) {
         EXPECT_FLOAT_EQ(e, 0.f) << i << "," << j;
       }
     }
+}
+
+/// Bitwise equality of two grids' geometry and layers (NaN == NaN).
+void expectSameGrid(const ElevationGrid& a, const ElevationGrid& b) {
+  ASSERT_EQ(a.geometry.rows, b.geometry.rows);
+  ASSERT_EQ(a.geometry.cols, b.geometry.cols);
+  EXPECT_EQ(a.geometry.origin, b.geometry.origin);
+  ASSERT_EQ(a.elevation.size(), b.elevation.size());
+  ASSERT_EQ(a.edge.size(), b.edge.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < a.elevation.size(); ++k) {
+    const auto same = [](float x, float y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+    differ += !same(a.elevation[k], b.elevation[k]) || !same(a.edge[k], b.edge[k]);
+  }
+  EXPECT_EQ(differ, 0u);
+}
+
+// The mapper runs the same filter + insertion + extraction as the separate pieces: the strips walk
+// inserted through it gives the grid the pieces give, also while another thread extracts all along.
+TEST(ElevationMapper, MatchesThePiecesAndExtractsDuringInsertion) {
+  Rig rig;
+  rig.map_config.deferred_crop = true;
+  ElevationMapperConfig config{rig.map_config, rig.filter_config, rig.grid_config, rig.edge_config};
+  ElevationMapper mapper(config);
+  TerrainMap map(rig.map_config);
+  CloudFusion fusion(rig.filter_config);
+  const Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  RobotPose pose;
+  EXPECT_FALSE(mapper.latestPose(pose));
+  std::atomic<bool> done{false};
+  std::size_t extractions = 0, known_max = 0;
+  std::thread reader([&] {
+    while (!done) {
+      RobotPose p;
+      mapper.latestPose(p);
+      known_max = std::max(known_max, mapper.extract(p).numKnown());
+      ++extractions;
+    }
+  });
+  for (int k = 0; k < 40; ++k) {
+    pose.position = Eigen::Vector3d(0.01 * k, 0.0, 0.25);
+    const Eigen::Isometry3d cam = test::robotCameraPose(pose.position, 0.0);
+    const Cloud cloud = test::render(scene, rig.cam, cam);
+    const FusionStats a = mapper.insert(cloud, cam.cast<float>(), pose, {});
+    const FusionStats b = fusion.process(cloud, cam.cast<float>(), pose.position.cast<float>(), map);
+    EXPECT_EQ(a.counts.output, b.counts.output);
+    EXPECT_EQ(a.insert.occupied_voxels, b.insert.occupied_voxels);
+    mapper.maintain();
+    map.maintain(pose.position.cast<float>());
+  }
+  done = true;
+  reader.join();
+  EXPECT_GT(extractions, 0u);
+  RobotPose latest;
+  ASSERT_TRUE(mapper.latestPose(latest));
+  EXPECT_EQ(latest.position, pose.position);
+  ElevationGrid reference;
+  buildElevationGrid(map, rig.grid_config, rig.edge_config, pose.position, 0.0, reference);
+  const ElevationGrid g = mapper.extract(latest);
+  expectSameGrid(g, reference);
+  EXPECT_GT(g.numKnown(), 1000u);
+  EXPECT_LE(known_max, g.geometry.size());
+  EXPECT_EQ(mapper.size().tree_nodes, map.tree().size());
+  // clear() forgets the map, not the pose.
+  mapper.clear();
+  EXPECT_EQ(mapper.extract(latest).numKnown(), 0u);
+  EXPECT_TRUE(mapper.latestPose(latest));
+}
+
+TEST(ElevationMapper, RejectsInconsistentConfig) {
+  ElevationMapperConfig config;
+  config.filter.voxel_size = 0.03;  // != terrain_map.resolution
+  EXPECT_THROW(ElevationMapper{config}, hexapod_description::ParameterError);
+  config.filter.voxel_size = 0.0;
+  config.grid.band_max = config.map.band_max + 0.1;  // grid band outside the map band
+  EXPECT_THROW(ElevationMapper{config}, hexapod_description::ParameterError);
 }
 
 TEST(Config, ValidateNamesParameterValueAndRange) {
