@@ -1,15 +1,16 @@
-/// hexapod_perception_bench: the perception benchmark on the ROS-free core.
+/// hexapod_perception_bench: the perception benchmark on the ROS-free core.
 ///
 /// Input as in the anchors: a synthetic 87 x 58 deg depth camera 1 m above the floor,
 /// pitched 45 deg down, looking at three 0.2 m wide, 0.12 m high strips, walking forward at
 /// 0.1 m/s; clouds at 30 Hz as packed float32 PointCloud2 buffers (16-byte points) of ~25k and
 /// ~100k points. A producer thread releases the clouds on a 30 Hz wall clock into a 2-deep queue
 /// (a roscpp subscriber queue: the oldest waiting cloud is dropped when a third arrives); the
-/// consumer runs the same code as the nodelets: unpack -> PCL filters -> OctoMap insertion with
-/// free-space carving -> elevation grid + edges -> message fill. Latency = release -> map filled.
+/// consumer runs the stages of the nodelet's ElevationMapper: unpack (ros/cloud_conversions.h) ->
+/// PCL filters -> OctoMap insertion with free-space carving -> elevation grid + edges -> message
+/// fill. Latency = release -> map filled.
 ///
 /// The crop + prune of the bounded map runs after the map is filled (TerrainMapConfig::deferred_crop,
-/// as the nodelets do); its time is reported as crop_max_ms, not counted in the latency of a
+/// as the nodelet does); its time is reported as crop_max_ms, not counted in the latency of a
 /// cloud, but it delays the next cloud if it overruns the 33 ms gap.
 ///
 /// Part 1 compares insertions offline (same clouds, no clock): the production clipped carve with its
