@@ -1,18 +1,20 @@
-/// hexapod_perception_bench: the perception benchmark on the ROS-free core.
+/// hexapod_perception_bench: the perception benchmark on the ROS-free core.
 ///
 /// Input as in the anchors: a synthetic 87 x 58 deg depth camera 1 m above the floor,
 /// pitched 45 deg down, looking at three 0.2 m wide, 0.12 m high strips, walking forward at
 /// 0.1 m/s; clouds at 30 Hz as packed float32 PointCloud2 buffers (16-byte points) of ~25k and
 /// ~100k points. A producer thread releases the clouds on a 30 Hz wall clock into a 2-deep queue
 /// (a roscpp subscriber queue: the oldest waiting cloud is dropped when a third arrives); the
-/// consumer runs the same code as the nodelets: unpack -> PCL filters -> OctoMap insertion with
-/// free-space carving -> elevation grid + edges -> message fill. Latency = release -> map filled.
+/// consumer runs the stages of the nodelet's ElevationMapper: unpack (ros/cloud_conversions.h) ->
+/// PCL filters -> OctoMap insertion with free-space carving -> elevation grid + edges -> message
+/// fill. Latency = release -> map filled.
 ///
 /// The crop + prune of the bounded map runs after the map is filled (TerrainMapConfig::deferred_crop,
-/// as the nodelets do); its time is reported as crop_max_ms, not counted in the latency of a
+/// as the nodelet does); its time is reported as crop_max_ms, not counted in the latency of a
 /// cloud, but it delays the next cloud if it overruns the 33 ms gap.
 ///
-/// Part 1 compares the insertion modes offline (same clouds, no clock) to justify the default.
+/// Part 1 compares insertions offline (same clouds, no clock): the production clipped carve with its
+/// options, and OctoMap's insertPointCloud (test/support/octomap_insertion.h) as the reference.
 /// Prints BENCH lines; finishes in well under 3 minutes.
 #include <sys/resource.h>
 #include <time.h>
@@ -22,6 +24,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -29,8 +32,12 @@
 #include <thread>
 #include <vector>
 
+#include <hexapod_description/statistics.h>
+
+#include "../test/support/octomap_insertion.h"
 #include "../test/support/synthetic_depth_camera.h"
 #include "hexapod_perception/cloud_fusion.h"
+#include "hexapod_perception/ros/cloud_conversions.h"
 #include "hexapod_perception/elevation_grid.h"
 
 using namespace hexapod_perception;
@@ -40,21 +47,23 @@ constexpr int kDefaultInterleave = 2;  // = config/perception.yaml terrain_map/c
 namespace {
 
 struct Packed {
-  std::vector<std::uint8_t> data;
+  sensor_msgs::PointCloud2 msg;  ///< as a camera driver publishes it: float32 x, y, z, 16-byte points
   std::size_t points = 0;
   Eigen::Isometry3f map_T_sensor;
   Eigen::Vector3f robot;
 };
 
-constexpr std::size_t kStep = 16;
-
 Packed pack(const Cloud& c, const Eigen::Isometry3d& pose, const Eigen::Vector3d& robot) {
   Packed p;
   p.points = c.size();
-  p.data.resize(c.size() * kStep);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const float xyz[3] = {c[i].x, c[i].y, c[i].z};
-    std::memcpy(&p.data[i * kStep], xyz, sizeof(xyz));
+  sensor_msgs::PointCloud2Modifier mod(p.msg);
+  mod.setPointCloud2FieldsByString(1, "xyz");
+  mod.resize(c.size());
+  sensor_msgs::PointCloud2Iterator<float> x(p.msg, "x"), y(p.msg, "y"), z(p.msg, "z");
+  for (std::size_t i = 0; i < c.size(); ++i, ++x, ++y, ++z) {
+    *x = c[i].x;
+    *y = c[i].y;
+    *z = c[i].z;
   }
   p.map_T_sensor = pose.cast<float>();
   p.robot = robot.cast<float>();
@@ -77,12 +86,8 @@ std::vector<Packed> makeClouds(int width, int height, int n) {
   return out;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  return v[k];
-}
+/// Nearest-rank quantile, 0 if there are no samples (e.g. no crop in a run).
+double quantile(const std::vector<double>& v, double q) { return v.empty() ? 0.0 : hexapod_description::percentile(v, q); }
 
 double cpuSeconds() {
   rusage u{};
@@ -112,7 +117,8 @@ double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainM
                   StageTimes& st, std::size_t* points_out = nullptr) {
   const double c0 = threadCpuMs();
   const auto t0 = Clock::now();
-  unpackXYZ(p.data.data(), p.points, kStep, 0, 4, 8, scratch);
+  if (!ros_layer::checkCloud(p.msg).empty()) std::abort();
+  ros_layer::fromMessage(p.msg, scratch);
   const auto t1 = Clock::now();
   const FusionStats fs = fusion.process(scratch, p.map_T_sensor, p.robot, map);
   const auto t2 = Clock::now();
@@ -142,33 +148,33 @@ const Packed& playback(const std::vector<Packed>& clouds, std::size_t k) {
 void compareModes(const char* size, const std::vector<Packed>& clouds) {
   struct Variant {
     const char* name;
-    InsertMode mode;
+    const char* insertion;  ///< test::makeTerrainMap: the production clipped carve or an OctoMap reference
     int merge;
     double voxel;
     int interleave;
   };
   const Variant variants[] = {
-      {"full_rays_raw", InsertMode::kFullRays, 0, 0.0, 1},
-      {"full_rays", InsertMode::kFullRays, 0, 0.02, 1},
-      {"discretized", InsertMode::kDiscretized, 0, 0.02, 1},
-      {"clipped_carve", InsertMode::kClippedCarve, 0, 0.02, 1},
-      {"clipped_carve_merge8", InsertMode::kClippedCarve, 8, 0.02, 1},
-      {"clipped_carve_novoxel", InsertMode::kClippedCarve, 0, 0.0, 1},
-      {"clipped_carve_novoxel_merge8", InsertMode::kClippedCarve, 8, 0.0, 1},
-      {"clipped_carve_novoxel_merge8_interleave2", InsertMode::kClippedCarve, 8, 0.0, 2},
-      {"clipped_carve_novoxel_merge8_interleave3", InsertMode::kClippedCarve, 8, 0.0, 3},
+      {"full_rays_raw", "full_rays", 0, 0.0, 1},
+      {"full_rays", "full_rays", 0, 0.02, 1},
+      {"discretized", "discretized", 0, 0.02, 1},
+      {"clipped_carve", "clipped_carve", 0, 0.02, 1},
+      {"clipped_carve_merge8", "clipped_carve", 8, 0.02, 1},
+      {"clipped_carve_novoxel", "clipped_carve", 0, 0.0, 1},
+      {"clipped_carve_novoxel_merge8", "clipped_carve", 8, 0.0, 1},
+      {"clipped_carve_novoxel_merge8_interleave2", "clipped_carve", 8, 0.0, 2},
+      {"clipped_carve_novoxel_merge8_interleave3", "clipped_carve", 8, 0.0, 3},
   };
   for (const Variant& v : variants) {
     Pipeline cfg;
-    cfg.map_config.mode = v.mode;
     cfg.map_config.merge_stop_voxels = v.merge;
     cfg.filter_config.voxel_size = v.voxel;
     cfg.map_config.carve_interleave = v.interleave;
-    TerrainMap map(cfg.map_config);
+    const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(v.insertion, cfg.map_config);
+    TerrainMap& map = *map_ptr;
     CloudFusion fusion(cfg.filter_config);
     StageTimes st;
     Cloud scratch;
-    const int n = (v.mode == InsertMode::kClippedCarve) ? 60 : 20;
+    const int n = (std::string(v.insertion) == "clipped_carve") ? 60 : 20;
     cfg.map_config.deferred_crop = true;
     for (int k = 0; k < n; ++k) {
       const Packed& p = playback(clouds, static_cast<std::size_t>(k));

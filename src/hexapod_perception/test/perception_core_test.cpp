@@ -4,11 +4,16 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <iostream>
 #include <random>
+#include <thread>
+#include <atomic>
 
 #include "hexapod_perception/cloud_fusion.h"
 #include "hexapod_perception/elevation_grid.h"
+#include "hexapod_perception/elevation_mapper.h"
+#include "support/octomap_insertion.h"
 #include "support/synthetic_depth_camera.h"
 
 using namespace hexapod_perception;
@@ -61,26 +66,26 @@ class FlatFloor : public ::testing::TestWithParam<std::tuple<std::string, double
 
 TEST_P(FlatFloor, GivesFlatGridWithoutEdges) {
   Rig rig;
-  rig.map_config.mode = insertModeFromString(std::get<0>(GetParam()));
   Scene scene;
   scene.ground_z = std::get<1>(GetParam());
   const Eigen::Vector3d base(kBase.x(), kBase.y(), scene.ground_z + 0.25);
-  TerrainMap map(rig.map_config);
+  const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(std::get<0>(GetParam()), rig.map_config);
+  TerrainMap& map = *map_ptr;
   CloudFusion fusion(rig.filter_config);
   observe(scene, rig, base, 0.0, 5, map, fusion);
   const ElevationGrid g = grid(map, rig, base, 0.0);
-  ASSERT_EQ(g.rows, 100);
-  ASSERT_EQ(g.cols, 50);
+  ASSERT_EQ(g.geometry.rows, 100);
+  ASSERT_EQ(g.geometry.cols, 50);
   // The camera's footprint inside the window (0.07..0.9 m ahead of the camera) must be known.
   EXPECT_GT(g.numKnown(), 1000u);
   std::size_t edges_known = 0;
-  for (int i = 0; i < g.rows; ++i)
-    for (int j = 0; j < g.cols; ++j) {
-      const float h = g.at(g.elevation, i, j);
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
+      const float h = g.elevation[g.geometry.index(i, j)];
       if (std::isfinite(h)) {
         EXPECT_NEAR(h, scene.ground_z, 0.002) << "cell " << i << "," << j;
       }
-      const float e = g.at(g.edge, i, j);
+      const float e = g.edge[g.geometry.index(i, j)];
       if (std::isfinite(e)) {
         ++edges_known;
         EXPECT_LE(e, 0.004) << "spurious edge at " << i << "," << j;
@@ -97,24 +102,24 @@ class BoxScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
   Rig rig;
-  rig.map_config.mode = insertModeFromString(GetParam());
   Scene scene;
   // Off-centre so that its -y side faces the camera: the floor beside the +y side and behind the
   // box is in its shadow (unknown), the floor before the front and the -y side is seen.
   const Box box{Eigen::Vector3d(0.511, 0.093, 0.0), Eigen::Vector3d(0.747, 0.357, 0.12)};
   scene.boxes.push_back(box);
-  TerrainMap map(rig.map_config);
+  const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(GetParam(), rig.map_config);
+  TerrainMap& map = *map_ptr;
   CloudFusion fusion(rig.filter_config);
   observe(scene, rig, kBase, 0.0, 5, map, fusion);
   const ElevationGrid g = grid(map, rig, kBase, 0.0);
-  const double res = g.resolution;
+  const double res = g.geometry.resolution;
   std::size_t inside = 0, inside_known = 0;
-  for (int i = 0; i < g.rows; ++i)
-    for (int j = 0; j < g.cols; ++j) {
-      const double x = g.origin_x + (i + 0.5) * res, y = g.origin_y + (j + 0.5) * res;
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
+      const double x = g.geometry.origin.x() + (i + 0.5) * res, y = g.geometry.origin.y() + (j + 0.5) * res;
       const double d = distanceToBorder(box, x, y);
       const bool in_box = x > box.min.x() && x < box.max.x() && y > box.min.y() && y < box.max.y();
-      const float h = g.at(g.elevation, i, j);
+      const float h = g.elevation[g.geometry.index(i, j)];
       if (in_box && d > res) {  // cells fully inside the top
         ++inside;
         if (std::isfinite(h)) {
@@ -122,7 +127,7 @@ TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
           EXPECT_NEAR(h, 0.12, 0.002) << "box top cell " << i << "," << j;
         }
       }
-      const float e = g.at(g.edge, i, j);
+      const float e = g.edge[g.geometry.index(i, j)];
       if (std::isfinite(e) && e > 0.06) {
         // An edge cell must touch the border: its centre within 1.5 cells of the rectangle's edge.
         EXPECT_LE(d, 1.5 * res) << "edge " << e << " at " << i << "," << j << " is " << d << " m from the border";
@@ -134,12 +139,12 @@ TEST_P(BoxScene, HeightInsideAndEdgesOnTheBorder) {
   // within +-1 cell.
   auto edgeNear = [&](double x, double y) {
     int ci, cj;
-    if (!g.cellOf(x, y, ci, cj)) return false;
+    if (!g.geometry.cellOf(Eigen::Vector2d(x, y), ci, cj)) return false;
     for (int a = -1; a <= 1; ++a)
       for (int b = -1; b <= 1; ++b) {
         const int i = ci + a, j = cj + b;
-        if (i < 0 || j < 0 || i >= g.rows || j >= g.cols) continue;
-        const float e = g.at(g.edge, i, j);
+        if (i < 0 || j < 0 || i >= g.geometry.rows || j >= g.geometry.cols) continue;
+        const float e = g.edge[g.geometry.index(i, j)];
         if (std::isfinite(e) && e > 0.06) return true;
       }
     return false;
@@ -281,15 +286,15 @@ TEST(ElevationGrid, MovingWindowKeepsWorldCellsConsistent) {
   const Eigen::Vector3d a(0.5, 0.15, 0.25), b(0.637, 0.071, 0.25);
   const ElevationGrid ga = grid(map, rig, a, 0.0), gb = grid(map, rig, b, 0.1);
   // Origins on the cell lattice.
-  for (double o : {ga.origin_x, ga.origin_y, gb.origin_x, gb.origin_y})
-    EXPECT_NEAR(o / ga.resolution, std::round(o / ga.resolution), 1e-9);
+  for (double o : {ga.geometry.origin.x(), ga.geometry.origin.y(), gb.geometry.origin.x(), gb.geometry.origin.y()})
+    EXPECT_NEAR(o / ga.geometry.resolution, std::round(o / ga.geometry.resolution), 1e-9);
   std::size_t common = 0, strip_cells = 0;
-  for (int i = 0; i < ga.rows; ++i)
-    for (int j = 0; j < ga.cols; ++j) {
-      const double x = ga.origin_x + (i + 0.5) * ga.resolution, y = ga.origin_y + (j + 0.5) * ga.resolution;
+  for (int i = 0; i < ga.geometry.rows; ++i)
+    for (int j = 0; j < ga.geometry.cols; ++j) {
+      const double x = ga.geometry.origin.x() + (i + 0.5) * ga.geometry.resolution, y = ga.geometry.origin.y() + (j + 0.5) * ga.geometry.resolution;
       int bi, bj;
-      if (!gb.cellOf(x, y, bi, bj)) continue;
-      const float ha = ga.at(ga.elevation, i, j), hb = gb.at(gb.elevation, bi, bj);
+      if (!gb.geometry.cellOf(Eigen::Vector2d(x, y), bi, bj)) continue;
+      const float ha = ga.elevation[ga.geometry.index(i, j)], hb = gb.elevation[gb.geometry.index(bi, bj)];
       ASSERT_EQ(std::isnan(ha), std::isnan(hb)) << x << "," << y;
       if (std::isnan(ha)) continue;
       ++common;
@@ -311,34 +316,35 @@ TEST(TerrainMap, FreeSpaceClearsARemovedBox) {
                               std::make_pair("discretized", 1)}) {
     const char* mode = variant.first;
     Rig rig;
-    rig.map_config.mode = insertModeFromString(mode);
     rig.map_config.carve_interleave = variant.second;
     Scene with_box;
     const Box box{Eigen::Vector3d(0.45, -0.1, 0.0), Eigen::Vector3d(0.65, 0.1, 0.12)};
     with_box.boxes.push_back(box);
-    TerrainMap map(rig.map_config);
+    const std::unique_ptr<TerrainMap> map_ptr = test::makeTerrainMap(mode, rig.map_config);
+    TerrainMap& map = *map_ptr;
     CloudFusion fusion(rig.filter_config);
     observe(with_box, rig, kBase, 0.0, 5, map, fusion);
     int i, j;
     ElevationGrid g = grid(map, rig, kBase, 0.0);
-    ASSERT_TRUE(g.cellOf(0.55, 0.0, i, j));
-    ASSERT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
+    ASSERT_TRUE(g.geometry.cellOf(Eigen::Vector2d(0.55, 0.0), i, j));
+    ASSERT_NEAR(g.elevation[g.geometry.index(i, j)], 0.12, 0.002) << mode;
     int cleared = 0;
     for (int k = 1; k <= 30; ++k) {  // box gone
       observe(Scene(), rig, kBase, 0.0, 1, map, fusion);
       g = grid(map, rig, kBase, 0.0);
-      if (cleared == 0 && std::abs(g.at(g.elevation, i, j)) <= 0.002) cleared = k;
+      if (cleared == 0 && std::abs(g.elevation[g.geometry.index(i, j)]) <= 0.002) cleared = k;
     }
-    EXPECT_NEAR(g.at(g.elevation, i, j), 0.0, 0.002) << mode << " interleave " << variant.second;
+    EXPECT_NEAR(g.elevation[g.geometry.index(i, j)], 0.0, 0.002) << mode << " interleave " << variant.second;
     EXPECT_GT(cleared, 0);
     if (variant.first == std::string("clipped_carve")) clouds_to_clear[variant.second == 1 ? 0 : 1] = cleared;
     // With carving off, the stale top stays: the clearing above is the carving's doing.
     rig.map_config.carve_free_space = false;
-    TerrainMap raw(rig.map_config);
+    const std::unique_ptr<TerrainMap> raw_ptr = test::makeTerrainMap(mode, rig.map_config);
+    TerrainMap& raw = *raw_ptr;
     observe(with_box, rig, kBase, 0.0, 5, raw, fusion);
     observe(Scene(), rig, kBase, 0.0, 30, raw, fusion);
     g = grid(raw, rig, kBase, 0.0);
-    EXPECT_NEAR(g.at(g.elevation, i, j), 0.12, 0.002) << mode;
+    EXPECT_NEAR(g.elevation[g.geometry.index(i, j)], 0.12, 0.002) << mode;
   }
   // Interleaved carving (a third of the rays per cloud) clears at most ~3x slower.
   std::printf("clouds to clear the removed box: interleave 1: %d, interleave 3: %d\n", clouds_to_clear[0],
@@ -484,9 +490,9 @@ TEST(TerrainMap, MemoryStaysBoundedOverALongWalkWithDeferredCrop) { longWalk(tru
 
 TEST(EdgeDetector, StepAndUnknownPropagation) {
   ElevationGrid g;
-  g.rows = 10;
-  g.cols = 8;
-  g.resolution = 0.02;
+  g.geometry.rows = 10;
+  g.geometry.cols = 8;
+  g.geometry.resolution = 0.02;
   g.elevation.assign(80, 0.f);
   for (int i = 5; i < 10; ++i)
     for (int j = 0; j < 8; ++j) g.elevation[i * 8 + j] = 0.1f;  // step between rows 4 and 5
@@ -494,7 +500,7 @@ TEST(EdgeDetector, StepAndUnknownPropagation) {
   computeEdges(EdgeDetectorConfig{}, g);
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 8; ++j) {
-      const float e = g.at(g.edge, i, j);
+      const float e = g.edge[g.geometry.index(i, j)];
       const bool border = i == 0 || j == 0 || i == 9 || j == 7;
       const bool near_nan = std::abs(i - 2) <= 1 && std::abs(j - 2) <= 1;
       if (border || near_nan) {
@@ -507,24 +513,100 @@ TEST(EdgeDetector, StepAndUnknownPropagation) {
     }
 }
 
+/// Bitwise equality of two grids' geometry and layers (NaN == NaN).
+void expectSameGrid(const ElevationGrid& a, const ElevationGrid& b) {
+  ASSERT_EQ(a.geometry.rows, b.geometry.rows);
+  ASSERT_EQ(a.geometry.cols, b.geometry.cols);
+  EXPECT_EQ(a.geometry.origin, b.geometry.origin);
+  ASSERT_EQ(a.elevation.size(), b.elevation.size());
+  ASSERT_EQ(a.edge.size(), b.edge.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < a.elevation.size(); ++k) {
+    const auto same = [](float x, float y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+    differ += !same(a.elevation[k], b.elevation[k]) || !same(a.edge[k], b.edge[k]);
+  }
+  EXPECT_EQ(differ, 0u);
+}
+
+// The mapper runs the same filter + insertion + extraction as the separate pieces: the strips walk
+// inserted through it gives the grid the pieces give, also while another thread extracts all along.
+TEST(ElevationMapper, MatchesThePiecesAndExtractsDuringInsertion) {
+  Rig rig;
+  rig.map_config.deferred_crop = true;
+  ElevationMapperConfig config{rig.map_config, rig.filter_config, rig.grid_config, rig.edge_config};
+  ElevationMapper mapper(config);
+  TerrainMap map(rig.map_config);
+  CloudFusion fusion(rig.filter_config);
+  const Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  RobotPose pose;
+  EXPECT_FALSE(mapper.latestPose(pose));
+  std::atomic<bool> done{false};
+  std::size_t extractions = 0, known_max = 0;
+  std::thread reader([&] {
+    while (!done) {
+      RobotPose p;
+      mapper.latestPose(p);
+      known_max = std::max(known_max, mapper.extract(p).numKnown());
+      ++extractions;
+    }
+  });
+  for (int k = 0; k < 40; ++k) {
+    pose.position = Eigen::Vector3d(0.01 * k, 0.0, 0.25);
+    const Eigen::Isometry3d cam = test::robotCameraPose(pose.position, 0.0);
+    const Cloud cloud = test::render(scene, rig.cam, cam);
+    const FusionStats a = mapper.insert(cloud, cam.cast<float>(), pose, {});
+    const FusionStats b = fusion.process(cloud, cam.cast<float>(), pose.position.cast<float>(), map);
+    EXPECT_EQ(a.counts.output, b.counts.output);
+    EXPECT_EQ(a.insert.occupied_voxels, b.insert.occupied_voxels);
+    mapper.maintain();
+    map.maintain(pose.position.cast<float>());
+  }
+  done = true;
+  reader.join();
+  EXPECT_GT(extractions, 0u);
+  RobotPose latest;
+  ASSERT_TRUE(mapper.latestPose(latest));
+  EXPECT_EQ(latest.position, pose.position);
+  ElevationGrid reference;
+  buildElevationGrid(map, rig.grid_config, rig.edge_config, pose.position, 0.0, reference);
+  const ElevationGrid g = mapper.extract(latest);
+  expectSameGrid(g, reference);
+  EXPECT_GT(g.numKnown(), 1000u);
+  EXPECT_LE(known_max, g.geometry.size());
+  EXPECT_EQ(mapper.size().tree_nodes, map.tree().size());
+  // clear() forgets the map, not the pose.
+  mapper.clear();
+  EXPECT_EQ(mapper.extract(latest).numKnown(), 0u);
+  EXPECT_TRUE(mapper.latestPose(latest));
+}
+
+TEST(ElevationMapper, RejectsInconsistentConfig) {
+  ElevationMapperConfig config;
+  config.filter.voxel_size = 0.03;  // != terrain_map.resolution
+  EXPECT_THROW(ElevationMapper{config}, hexapod_description::ParameterError);
+  config.filter.voxel_size = 0.0;
+  config.grid.band_max = config.map.band_max + 0.1;  // grid band outside the map band
+  EXPECT_THROW(ElevationMapper{config}, hexapod_description::ParameterError);
+}
+
 TEST(Config, ValidateNamesParameterValueAndRange) {
   TerrainMapConfig m;
   m.resolution = 0.0;
   try {
     m.validate();
     FAIL() << "no throw";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.param(), "terrain_map.resolution");
+  } catch (const hexapod_description::ParameterError& e) {
+    EXPECT_EQ(e.name(), "terrain_map.resolution");
     EXPECT_NE(std::string(e.what()).find("= 0 "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("[0.005, 0.5]"), std::string::npos) << e.what();
   }
   ElevationGridConfig g;
   g.resolution = 0.03;
-  EXPECT_THROW(g.validate(0.02), ConfigError);
+  EXPECT_THROW(g.validate(0.02), hexapod_description::ParameterError);
   g.resolution = 0.04;
   EXPECT_NO_THROW(g.validate(0.02));
   CloudFilterConfig f;
   f.max_depth = 0.05;
-  EXPECT_THROW(f.validate(), ConfigError);
-  EXPECT_THROW(insertModeFromString("fast"), ConfigError);
+  EXPECT_THROW(f.validate(), hexapod_description::ParameterError);
+  EXPECT_THROW(test::makeTerrainMap("fast", TerrainMapConfig()), hexapod_description::ParameterError);
 }

@@ -14,7 +14,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "hexapod_perception/config_error.h"
+#include <hexapod_description/validation.h>
 
 namespace hexapod_perception {
 
@@ -28,7 +28,7 @@ struct CloudFilterConfig {
   /// centroid lands in each OctoMap voxel. Off by default because TerrainMap's clipped carving
   /// already merges the points of a voxel (mean point, one ray per voxel) at lower cost (bench).
   double voxel_size = 0.0;
-  /// Throws ConfigError naming the first bad parameter.
+  /// Throws hexapod_description::ParameterError naming the first bad parameter.
   void validate() const;
 };
 
@@ -66,15 +66,6 @@ struct FilterCounts {
   std::size_t self = 0;       ///< removed by the self-filter (inside a SelfCapsule)
   std::size_t output = 0;     ///< after voxel down-sampling
 };
-
-/// Copies x,y,z of a packed float32 point buffer (sensor_msgs/PointCloud2 layout) into `out`.
-/// Keeps NaNs (removed by CloudFilter). Kept ROS-free so the benchmark measures the same code.
-/// @param data        first byte of the first point
-/// @param num_points  width*height
-/// @param point_step  bytes per point
-/// @param x_offset,y_offset,z_offset byte offsets of the float32 x, y, z fields
-void unpackXYZ(const std::uint8_t* data, std::size_t num_points, std::size_t point_step,
-               std::size_t x_offset, std::size_t y_offset, std::size_t z_offset, Cloud& out);
 
 /// The filter chain. Not thread-safe (reuses internal buffers); one instance per input stream.
 class CloudFilter {
