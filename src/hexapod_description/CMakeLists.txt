@@ -28,7 +28,7 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC ${urdfdom_LIBRARIES} yaml-cpp)
 
 # ROS layer: the stance publisher for display.launch.
 add_executable(stance_joint_state_publisher src/nodes/stance_joint_state_publisher.cpp)
-target_include_directories(stance_joint_state_publisher PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(stance_joint_state_publisher BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(stance_joint_state_publisher ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(stance_joint_state_publisher ${catkin_EXPORTED_TARGETS})
 

@@ -42,7 +42,7 @@ target_compile_definitions(hexapod_closed_loop PRIVATE ${SHARE_DEFINITIONS})
 
 # ---- ROS tool: the lockstep probe of launch/lockstep_bench.launch -------------------------------------
 add_executable(lockstep_probe tools/lockstep_probe.cpp)
-target_include_directories(lockstep_probe PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(lockstep_probe BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(lockstep_probe ${catkin_LIBRARIES})
 
 # ---- benchmark: closed loop in-process and the ROS lockstep loop ---------------------------------------
@@ -66,12 +66,12 @@ if(CATKIN_ENABLE_TESTING)
   # the controller nodelet against the simulator nodelet (bullet_sim) in lockstep
   find_package(rostest REQUIRED)
   add_rostest_gtest(control_sim_rostest test/control_sim.test test/control_sim_rostest.cpp)
-  target_include_directories(control_sim_rostest PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(control_sim_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(control_sim_rostest ${catkin_LIBRARIES} gtest)
   add_dependencies(control_sim_rostest ${catkin_EXPORTED_TARGETS})
   add_rostest(test/control_sim_sensor_topics.test DEPENDENCIES control_sim_rostest)
   add_rostest_gtest(control_strips_rostest test/control_strips.test test/control_strips_rostest.cpp)
-  target_include_directories(control_strips_rostest PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(control_strips_rostest BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(control_strips_rostest ${catkin_LIBRARIES} gtest)
   add_dependencies(control_strips_rostest ${catkin_EXPORTED_TARGETS})
 endif()

@@ -57,7 +57,7 @@ if(CATKIN_ENABLE_TESTING)
 
   find_package(rostest REQUIRED)
   add_rostest_gtest(${PROJECT_NAME}_faults_rostest test/perception_faults.test test/perception_faults_rostest.cpp)
-  target_include_directories(${PROJECT_NAME}_faults_rostest PRIVATE test ${catkin_INCLUDE_DIRS})
+  target_include_directories(${PROJECT_NAME}_faults_rostest BEFORE PRIVATE include test ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_faults_rostest ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_faults_rostest ${catkin_EXPORTED_TARGETS})
 
@@ -65,7 +65,7 @@ if(CATKIN_ENABLE_TESTING)
   # is a test dependency only; the perception libraries do not depend on the simulator.
   find_package(hexapod_sim REQUIRED)
   add_rostest_gtest(${PROJECT_NAME}_sim_rostest test/perception_sim.test test/perception_sim_rostest.cpp)
-  target_include_directories(${PROJECT_NAME}_sim_rostest PRIVATE ${hexapod_sim_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_include_directories(${PROJECT_NAME}_sim_rostest BEFORE PRIVATE include ${hexapod_sim_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_sim_rostest ${hexapod_sim_LIBRARIES} ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_sim_rostest ${catkin_EXPORTED_TARGETS})
   add_rostest(test/perception_sim_noise.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
@@ -74,7 +74,7 @@ endif()
 
 add_executable(${PROJECT_NAME}_bench bench/perception_bench.cpp)
 # test/support: scene, camera, OctoMap reference; catkin: the nodelet's PointCloud2 unpacking (ros/cloud_conversions.h).
-target_include_directories(${PROJECT_NAME}_bench PRIVATE test ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_bench BEFORE PRIVATE include test ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
 add_dependencies(${PROJECT_NAME}_bench ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

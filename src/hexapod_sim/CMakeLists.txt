@@ -34,7 +34,7 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC ${hexapod_description_LIBRARIE
 
 # ROS layer: the simulator nodelet, and the bullet_sim executable that runs it as a plain node
 add_library(${PROJECT_NAME}_nodelet src/nodelets/bullet_sim_nodelet.cpp)
-target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_nodelet BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 add_executable(bullet_sim src/node/bullet_sim_node.cpp)

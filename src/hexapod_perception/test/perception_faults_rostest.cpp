@@ -2,6 +2,7 @@
 /// (test/support/synthetic_depth_camera.h) and TF, through: normal operation, all-NaN clouds, empty
 /// clouds, clouds in an unknown frame, TF arriving 100 ms late, the camera stopping for 2 s. The
 /// nodelets must keep running, report each fault on /diagnostics, and the map must recover.
+#include <hexapod_description/ros/rostest_main.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -246,10 +247,4 @@ TEST(PerceptionFaults, KeepRunningReportAndRecover) {
   EXPECT_LT(s5.fusion["seconds_since_cloud"], 0.5);
 }
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "perception_faults_rostest");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return hexapod_description::runRostest(argc, argv, "perception_faults_rostest", 2); }

@@ -25,6 +25,7 @@
 /// (half the strip height); it is observable iff its whole 3x3 neighbourhood is in the footprint
 /// (the morphological gradient needs every neighbour; the far side of a strip is in its shadow).
 /// A detected edge cell is one whose published edge value is >= edge_threshold.
+#include <hexapod_description/ros/rostest_main.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -278,10 +279,4 @@ TEST(PerceptionSim, StandingBeforeStripsMatchesTruth) {
   EXPECT_EQ(n_detected_true, n_detected) << "detected edges more than 1 cell from a true edge";
 }
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "perception_sim_rostest");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return hexapod_description::runRostest(argc, argv, "perception_sim_rostest", 2); }

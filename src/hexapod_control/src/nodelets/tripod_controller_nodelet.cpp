@@ -6,6 +6,7 @@
 // messages the body position is extrapolated with the odometry's velocity; attitude and rate come from the IMU.
 // With node/input = sensor_topics the tick's state is assembled from /joint_states, /imu/data and
 // /foot_contacts of one stamp instead (a driver that publishes only the standard topics).
+#include <hexapod_description/ros/nodelet_init.h>
 #include "hexapod_control/controller.h"
 #include "hexapod_control/ros/params.h"
 
@@ -66,15 +67,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (tick_thread_.joinable()) tick_thread_.join();
   }
 
-  void onInit() override {
-    // The nodelet loader swallows exceptions from onInit: log them, then rethrow.
-    try {
-      init();
-    } catch (const std::exception& e) {
-      NODELET_ERROR("TripodControllerNodelet: %s", e.what());
-      throw;
-    }
-  }
+  void onInit() override { hexapod_description::initNodelet(getName(), [this] { init(); }); }
 
  private:
   void init() {

@@ -9,6 +9,7 @@
 ///  - rviz views (coloured PointCloud2, edge OccupancyGrid, occupied-voxel MarkerArray, rate-limited),
 ///    ~clear_map, /diagnostics (diagnostic_updater, at diagnostics_rate of wall time).
 /// Runs in any nodelet manager or standalone: the map lives in this nodelet's ElevationMapper.
+#include <hexapod_description/ros/nodelet_init.h>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -116,14 +117,7 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
  private:
   using Filter = tf2_ros::MessageFilter<sensor_msgs::PointCloud2>;
 
-  void onInit() override {
-    try {
-      init();
-    } catch (const std::exception& e) {
-      NODELET_ERROR("elevation_mapping: %s", e.what());
-      throw;
-    }
-  }
+  void onInit() override { hexapod_description::initNodelet(getName(), [this] { init(); }); }
 
   void init() {
     ros::NodeHandle& nh = getNodeHandle();

@@ -3,6 +3,7 @@
 // against the latest map), and publishes rviz views (/planner/costmap, /planner/footholds) only when
 // someone listens. Reports plans served, status counts and solve times on /diagnostics
 // (diagnostic_updater).
+#include <hexapod_description/ros/nodelet_init.h>
 #include "hexapod_planner/foothold_optimizer.h"
 #include "hexapod_planner/ndci_costmap.h"
 #include "hexapod_planner/ros/conversions.h"
@@ -39,13 +40,10 @@ class FootholdPlannerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    try {
+    hexapod_description::initNodelet(getName(), [&] {
       params_ = ros_layer::loadPlannerParams(pnh);
       optimizer_ = std::make_unique<FootholdOptimizer>(params_.optimizer);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("%s", e.what());  // the nodelet loader swallows exceptions thrown in onInit
-      throw;
-    }
+    });
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     diagnostics_->setHardwareID("none");
     diagnostics_->add("foothold planner", this, &FootholdPlannerNodelet::diagnose);

@@ -7,6 +7,7 @@
 // travel as shared pointers between the two threads: one thread wake-up per direction and no serialisation,
 // the way gazebo_ros_control runs controllers inside the simulator's process. Standalone (`nodelet
 // standalone`, or the bullet_sim executable) it is an ordinary node.
+#include <hexapod_description/ros/nodelet_init.h>
 #include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/JointCommand.h>
 #include <hexapod_msgs/LowState.h>
@@ -59,13 +60,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     pnh_ = getPrivateNodeHandle();
     nh_.setCallbackQueue(&queue_);
     pnh_.setCallbackQueue(&queue_);
-    try {
-      setUp();
-    } catch (const std::exception& e) {  // the nodelet loader swallows what onInit throws: log it first
-      NODELET_ERROR("bullet_sim: %s", e.what());
-      ros::requestShutdown();
-      throw;
-    }
+    hexapod_description::initNodelet(getName(), [this] { setUp(); }, [] { ros::requestShutdown(); });
     thread_ = std::thread([this] {
       if (run() != 0) ros::requestShutdown();  // a required node: the launch ends with it
     });
