@@ -12,11 +12,19 @@ using hexapod_control::LegKinematics;
 using hexapod_control::test::robot;
 
 namespace {
-/// Joint angles drawn uniformly within the leg's URDF limits.
-Eigen::Vector3d randomAngles(const LegKinematics& k, std::mt19937& rng) {
-  Eigen::Vector3d q;
-  for (int j = 0; j < 3; ++j) q[j] = std::uniform_real_distribution<double>(k.lower()[j], k.upper()[j])(rng);
-  return q;
+/// Calls f(k, q) for `per_leg` joint configurations q of every leg, drawn uniformly within the leg's URDF
+/// limits from a generator seeded with `seed`.
+template <typename F>
+void forRandomAngles(unsigned seed, int per_leg, F&& f) {
+  std::mt19937 rng(seed);
+  for (const auto& leg : robot().legs) {
+    const LegKinematics k(leg);
+    for (int n = 0; n < per_leg; ++n) {
+      Eigen::Vector3d q;
+      for (int j = 0; j < 3; ++j) q[j] = std::uniform_real_distribution<double>(k.lower()[j], k.upper()[j])(rng);
+      f(k, q);
+    }
+  }
 }
 }  // namespace
 
@@ -32,18 +40,13 @@ TEST(LegKinematics, ReadsLengthsFromUrdf) {
 
 TEST(LegKinematics, ForwardMatchesHandDerivedPlanarFormula) {
   // Independent derivation from generate_urdf.py: yaw about z by (mount + q0), pitch axes -y (positive lifts).
-  std::mt19937 rng(1);
-  for (const auto& leg : robot().legs) {
-    LegKinematics k(leg);
-    for (int n = 0; n < 200; ++n) {
-      const Eigen::Vector3d q = randomAngles(k, rng);
-      const double r = 0.06 + 0.15 * std::cos(q[1]) + 0.25 * std::cos(q[1] + q[2]);
-      const double z = 0.15 * std::sin(q[1]) + 0.25 * std::sin(q[1] + q[2]);
-      const double yaw = k.mountYaw() + q[0];
-      const Eigen::Vector3d expect(r * std::cos(yaw), r * std::sin(yaw), z);
-      EXPECT_LT((k.forward(q) - expect).norm(), 1e-12);
-    }
-  }
+  forRandomAngles(1, 200, [](const LegKinematics& k, const Eigen::Vector3d& q) {
+    const double r = 0.06 + 0.15 * std::cos(q[1]) + 0.25 * std::cos(q[1] + q[2]);
+    const double z = 0.15 * std::sin(q[1]) + 0.25 * std::sin(q[1] + q[2]);
+    const double yaw = k.mountYaw() + q[0];
+    const Eigen::Vector3d expect(r * std::cos(yaw), r * std::sin(yaw), z);
+    EXPECT_LT((k.forward(q) - expect).norm(), 1e-12);
+  });
 }
 
 TEST(LegKinematics, KneeUpAtNominalStance) {
@@ -60,27 +63,22 @@ TEST(LegKinematics, KneeUpAtNominalStance) {
 }
 
 TEST(LegKinematics, IkRoundTripOverJointRanges) {
-  std::mt19937 rng(2);
   int tested = 0;
-  for (const auto& leg : robot().legs) {
-    LegKinematics k(leg);
-    for (int n = 0; n < 2000; ++n) {
-      const Eigen::Vector3d q = randomAngles(k, rng);
-      const Eigen::Vector3d p = k.forward(q);
-      // A foot behind the hip yaw axis (possible with the thigh down and the knee folded) is the same
-      // point as a yaw + pi configuration outside the hip range: the IK reports the in-front solution.
-      const double radial = 0.06 + 0.15 * std::cos(q[1]) + 0.25 * std::cos(q[1] + q[2]);
-      if (radial < 1e-3) continue;
-      Eigen::Vector3d qi;
-      ASSERT_TRUE(k.inverse(p, qi));
-      EXPECT_LT((k.forward(qi) - p).norm(), 1e-9) << "q = " << q.transpose();
-      // Inside the knee-up branch and the joint ranges the solution is unique.
-      for (int j = 0; j < 3; ++j)
-        EXPECT_NEAR(std::remainder(qi[j] - q[j], 2 * M_PI), 0.0, 1e-6) << "q = " << q.transpose();
-      EXPECT_TRUE(k.reachable(p, -1e-9));
-      ++tested;
-    }
-  }
+  forRandomAngles(2, 2000, [&](const LegKinematics& k, const Eigen::Vector3d& q) {
+    const Eigen::Vector3d p = k.forward(q);
+    // A foot behind the hip yaw axis (possible with the thigh down and the knee folded) is the same
+    // point as a yaw + pi configuration outside the hip range: the IK reports the in-front solution.
+    const double radial = 0.06 + 0.15 * std::cos(q[1]) + 0.25 * std::cos(q[1] + q[2]);
+    if (radial < 1e-3) return;
+    Eigen::Vector3d qi;
+    ASSERT_TRUE(k.inverse(p, qi)) << "q = " << q.transpose();
+    EXPECT_LT((k.forward(qi) - p).norm(), 1e-9) << "q = " << q.transpose();
+    // Inside the knee-up branch and the joint ranges the solution is unique.
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(std::remainder(qi[j] - q[j], 2 * M_PI), 0.0, 1e-6) << "q = " << q.transpose();
+    EXPECT_TRUE(k.reachable(p, -1e-9));
+    ++tested;
+  });
   EXPECT_GT(tested, 10000);
 }
 
@@ -94,21 +92,16 @@ TEST(LegKinematics, UnreachablePointsAreReported) {
 }
 
 TEST(LegKinematics, JacobianMatchesFiniteDifferences) {
-  std::mt19937 rng(3);
-  for (const auto& leg : robot().legs) {
-    LegKinematics k(leg);
-    for (int n = 0; n < 100; ++n) {
-      const Eigen::Vector3d q = randomAngles(k, rng);
-      const Eigen::Matrix3d j = k.jacobian(q);
-      const double h = 1e-6;
-      for (int c = 0; c < 3; ++c) {
-        Eigen::Vector3d dq = Eigen::Vector3d::Zero();
-        dq[c] = h;
-        const Eigen::Vector3d fd = (k.forward(q + dq) - k.forward(q - dq)) / (2 * h);
-        EXPECT_LT((j.col(c) - fd).norm(), 1e-8);
-      }
+  forRandomAngles(3, 100, [](const LegKinematics& k, const Eigen::Vector3d& q) {
+    const Eigen::Matrix3d j = k.jacobian(q);
+    const double h = 1e-6;
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Vector3d dq = Eigen::Vector3d::Zero();
+      dq[c] = h;
+      const Eigen::Vector3d fd = (k.forward(q + dq) - k.forward(q - dq)) / (2 * h);
+      EXPECT_LT((j.col(c) - fd).norm(), 1e-8);
     }
-  }
+  });
 }
 
 TEST(LegKinematics, DampedLeastSquaresIsBoundedAtFullExtension) {
