@@ -55,6 +55,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(${PROJECT_NAME}_core_test PRIVATE test)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
 
+  catkin_add_gtest(${PROJECT_NAME}_cloud_conversions_test test/cloud_conversions_test.cpp)
+  target_include_directories(${PROJECT_NAME}_cloud_conversions_test BEFORE PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_cloud_conversions_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest_main)
+
   find_package(rostest REQUIRED)
   add_rostest_gtest(${PROJECT_NAME}_faults_rostest test/perception_faults.test test/perception_faults_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_faults_rostest BEFORE PRIVATE include test ${catkin_INCLUDE_DIRS})

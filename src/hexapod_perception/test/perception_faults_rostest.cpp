@@ -26,7 +26,8 @@ using namespace hexapod_perception;
 
 namespace {
 
-enum class CloudMode { kNormal, kAllNan, kEmpty, kUnknownFrame, kStopped };
+/// kZeroStep: width points claimed, point_step 0 and no data (a layout that once crashed the whole manager).
+enum class CloudMode { kNormal, kAllNan, kEmpty, kUnknownFrame, kStopped, kZeroStep };
 
 class Harness {
  public:
@@ -119,6 +120,10 @@ class Harness {
             std::memcpy(&msg->data[i * 16], xyz, sizeof(xyz));
           }
         }
+        if (m == CloudMode::kZeroStep) {
+          msg->point_step = 0;
+          msg->data.clear();
+        }
         msg->row_step = msg->width * msg->point_step;
         cloud_pub_.publish(sensor_msgs::PointCloud2ConstPtr(msg));
       }
@@ -200,6 +205,19 @@ TEST(PerceptionFaults, KeepRunningReportAndRecover) {
   EXPECT_GE(s1.fusion["clouds_empty"] - s0.fusion["clouds_empty"], 40.0);
   EXPECT_GE(s1.maps - s0.maps, 80u);  // ~30 Hz throughout, empty clouds included
   expectMapMatchesScene(*s1.last);
+
+  // Clouds whose header claims points the buffer does not hold: dropped whole, counted, WARNed; the
+  // nodelet (and its manager) stay up and the map recovers at the camera rate.
+  Harness::Snapshot s1a = h.snapshot();
+  h.mode = CloudMode::kZeroStep;
+  h.waitWall(1.0);
+  h.mode = CloudMode::kNormal;
+  h.waitWall(1.5);
+  Harness::Snapshot s1b = h.snapshot();
+  EXPECT_GE(s1b.fusion["clouds_malformed"] - s1a.fusion["clouds_malformed"], 20.0);
+  EXPECT_GE(s1b.maps - s1a.maps, 30u);
+  expectMapMatchesScene(*s1b.last);
+  EXPECT_LT((ros::Time::now() - s1b.last->header.stamp).toSec(), 0.5);
 
   // Unknown frame: held by the tf2 filter, then dropped and counted.
   h.mode = CloudMode::kUnknownFrame;
