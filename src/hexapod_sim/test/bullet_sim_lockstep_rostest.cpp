@@ -107,6 +107,23 @@ TEST(BulletSimLockstep, AdvancesExactlyOneTickPerCommand) {
   c.answer(c.k);
   ASSERT_TRUE(nextTick(&next, 0.4));
   EXPECT_EQ(next, c.k + 1);
+  c.k = next;
+  // A command from the future (any node can publish one) is rejected: the simulator keeps waiting for the
+  // answer to its own tick instead of running free.
+  c.answer(uint64_t(1) << 62);
+  ros::WallDuration(0.2).sleep();
+  EXPECT_EQ(pending(), 0u) << "a command with tick 2^62 released lockstep";
+  ASSERT_TRUE(nextTick(&next, 1.0));  // the 0.5 s timeout, one tick
+  EXPECT_EQ(next, c.k + 1);
+  c.k = next;
+  for (int i = 0; i < 10; ++i) {
+    c.answer(c.k);
+    ASSERT_TRUE(nextTick(&next, 0.4));
+    ASSERT_EQ(next, c.k + 1);
+    c.k = next;
+  }
+  ros::WallDuration(0.2).sleep();
+  EXPECT_EQ(pending(), 0u);
 }
 
 // Run by bullet_sim_lockstep_capped.test (mode/real_time true, real_time_factor 2): answered as fast as this

@@ -170,7 +170,10 @@ class BulletSimNodelet : public nodelet::Nodelet {
     std::string why;
     const size_t m = msg->name.empty() ? static_cast<size_t>(n) : msg->name.size();
     auto sized = [&](const std::vector<double>& v, bool optional) { return v.size() == m || (optional && v.empty()); };
-    if (!sized(msg->position, false) || !sized(msg->kp, false) || !sized(msg->kd, false) ||
+    if (msg->tick > sim_->tick()) {
+      // A command answers a state already published; one from the future would release lockstep for good.
+      why = "tick " + std::to_string(msg->tick) + " is ahead of the simulator's tick " + std::to_string(sim_->tick());
+    } else if (!sized(msg->position, false) || !sized(msg->kp, false) || !sized(msg->kd, false) ||
         !sized(msg->velocity, true) || !sized(msg->effort, true)) {
       why = "array sizes do not match (" + std::to_string(m) + " joints; position, kp, kd required)";
     } else {
