@@ -70,6 +70,14 @@ class Harness {
     return snap_;
   }
   void waitWall(double s) { ros::WallDuration(s).sleep(); }
+  /// Sends `fault` clouds for `seconds`, then normal ones for `recover` seconds; the snapshot after that.
+  Snapshot faultThenRecover(CloudMode fault, double seconds, double recover = 1.5) {
+    mode = fault;
+    waitWall(seconds);
+    mode = CloudMode::kNormal;
+    waitWall(recover);
+    return snapshot();
+  }
 
   static const Eigen::Vector3d kBase;
 
@@ -209,22 +217,14 @@ TEST(PerceptionFaults, KeepRunningReportAndRecover) {
   // Clouds whose header claims points the buffer does not hold: dropped whole, counted, WARNed; the
   // nodelet (and its manager) stay up and the map recovers at the camera rate.
   Harness::Snapshot s1a = h.snapshot();
-  h.mode = CloudMode::kZeroStep;
-  h.waitWall(1.0);
-  h.mode = CloudMode::kNormal;
-  h.waitWall(1.5);
-  Harness::Snapshot s1b = h.snapshot();
+  Harness::Snapshot s1b = h.faultThenRecover(CloudMode::kZeroStep, 1.0);
   EXPECT_GE(s1b.fusion["clouds_malformed"] - s1a.fusion["clouds_malformed"], 20.0);
   EXPECT_GE(s1b.maps - s1a.maps, 30u);
   expectMapMatchesScene(*s1b.last);
   EXPECT_LT((ros::Time::now() - s1b.last->header.stamp).toSec(), 0.5);
 
   // Unknown frame: held by the tf2 filter, then dropped and counted.
-  h.mode = CloudMode::kUnknownFrame;
-  h.waitWall(1.5);
-  h.mode = CloudMode::kNormal;
-  h.waitWall(1.5);
-  Harness::Snapshot s2 = h.snapshot();
+  Harness::Snapshot s2 = h.faultThenRecover(CloudMode::kUnknownFrame, 1.5);
   EXPECT_GE(s2.fusion["clouds_dropped"] - s1.fusion["clouds_dropped"], 20.0);
   EXPECT_GE(s2.fusion_level_count["1"], 1) << "no WARN reported";
   expectMapMatchesScene(*s2.last);
