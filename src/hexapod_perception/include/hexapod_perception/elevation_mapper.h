@@ -35,6 +35,7 @@ struct ElevationMapperConfig {
 struct RobotPose {
   Eigen::Vector3d position{0, 0, 0};
   double yaw = 0.0;
+  std::uint64_t stamp_ns = 0;  ///< time stamp of the cloud this pose belongs to [ns] (0: none)
 };
 
 /// Size of the map, for diagnostics.
@@ -60,7 +61,7 @@ class ElevationMapper {
 
   /// The elevation + edge grid of the window around `robot` (the published grid).
   ElevationGrid extract(const RobotPose& robot) const;
-  /// Pose of the newest inserted cloud; false if nothing was inserted since start or clear().
+  /// Pose (and stamp) of the newest inserted cloud, read together; false if nothing was inserted yet.
   bool latestPose(RobotPose& robot) const;
   /// Crops (and prunes) the map around the latest pose if due; returns the time it took [ms]
   /// (0 if nothing was due or nothing was inserted).

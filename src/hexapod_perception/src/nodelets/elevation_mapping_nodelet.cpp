@@ -235,12 +235,8 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
       }
     }
     const ros::WallTime t1 = ros::WallTime::now();
-    const RobotPose robot{map_T_robot.translation(), yawOf(map_T_robot)};
+    const RobotPose robot{map_T_robot.translation(), yawOf(map_T_robot), msg->header.stamp.toNSec()};
     const FusionStats fs = mapper_->insert(cloud_, map_T_sensor.cast<float>(), robot, capsules_);
-    {
-      std::lock_guard<std::mutex> lock(pose_mutex_);
-      latest_stamp_ = msg->header.stamp;
-    }
     requestPublish();
     const ros::WallTime t2 = ros::WallTime::now();
     std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -302,9 +298,9 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
   void onFused() {
     publish_pending_ = false;
     last_update_ = ros::WallTime::now();
-    RobotPose robot;
+    RobotPose robot;  // pose and stamp of one cloud, read under one lock
     mapper_->latestPose(robot);
-    publish(robot, latestStamp(), false);
+    publish(robot, stampOf(robot), false);
     // Deferred map maintenance (crop + prune, 10-20 ms once per crop_distance walked): after the
     // grid of this cloud is out, in the gap before the next cloud, so it is off the latency path.
     if (params_.mapper.map.deferred_crop) {
@@ -314,17 +310,14 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
     }
   }
 
-  ros::Time latestStamp() {
-    std::lock_guard<std::mutex> lock(pose_mutex_);
-    return latest_stamp_;
-  }
+  static ros::Time stampOf(const RobotPose& robot) { return ros::Time().fromNSec(robot.stamp_ns); }
 
   void onIdle(const ros::WallTimerEvent&) {
     if (!last_update_.isZero() && (ros::WallTime::now() - last_update_).toSec() < params_.stale_timeout) return;
     // With nothing fused yet this still follows the robot, so consumers get an all-unknown grid.
     RobotPose robot;
     mapper_->latestPose(robot);
-    const ros::Time stamp = latestStamp();
+    const ros::Time stamp = stampOf(robot);
     try {
       const Eigen::Isometry3d T =
           tf2::transformToEigen(tf_buffer_->lookupTransform(params_.map_frame, params_.robot_frame, ros::Time(0)));
@@ -526,8 +519,6 @@ class ElevationMappingNodelet : public nodelet::Nodelet {
   bool self_complete_once_ = false;
   ros::Time first_cloud_;
 
-  std::mutex pose_mutex_;
-  ros::Time latest_stamp_;  ///< stamp of the newest fused cloud (guarded by pose_mutex_)
 
   // Nodelet queue only.
   ros::WallTime last_update_, last_points_, last_markers_;
