@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+
 namespace hexapod_description {
 
 /// Contact of one foot as the simulator (or a contact estimator) reports it.
@@ -14,6 +16,22 @@ struct FootContactState {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< world (odom) [m]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, terrain -> foot
   double slip_speed = 0.0;                            ///< [m/s] tangential speed at the contact point
+};
+
+/// What the robot's own sensors report for one control tick (the content of hexapod_msgs/LowState): the
+/// controller and its state estimator see only this. Ground truth never enters it.
+struct SensorData {
+  uint64_t tick = 0;       ///< tick counter of the driver / simulator
+  double stamp = 0.0;      ///< sample time [s]
+  /// Incremented by the simulator when it teleports the robot (reset, new terrain); a real driver keeps 0.
+  /// A change restarts the estimator and the controller.
+  uint32_t epoch = 0;
+  Eigen::VectorXd q;       ///< encoder angles [rad], joint order (RobotDescription::jointNames())
+  Eigen::VectorXd qd;      ///< joint velocities [rad/s] as the driver computes them (finite differences)
+  Eigen::VectorXd tau;     ///< measured joint torques [N m]
+  bool imu_valid = false;  ///< false: no IMU sample this tick (missing, or rejected as non-finite)
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< angular velocity [rad/s], IMU frame = base_link
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< specific force a - g [m/s^2], base_link
 };
 
 /// One actuator command per joint, in the joint order of RobotDescription::jointNames() (paper Eq. 23):
