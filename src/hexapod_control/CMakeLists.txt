@@ -9,7 +9,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS hexapod_msgs hexapod_description std_msgs geometry_msgs
-  roscpp roslib nodelet pluginlib sensor_msgs nav_msgs visualization_msgs angles tf2_eigen)
+  roscpp roslib nodelet pluginlib sensor_msgs nav_msgs visualization_msgs angles tf2_eigen tf2_ros
+  diagnostic_msgs diagnostic_updater)
 find_package(Eigen3 REQUIRED)
 # eiquadprog: PyPI C++ wheel (LGPL-3, linked dynamically) in build/third_party/cmeel.prefix, see
 # src/launch_configs/setup/pip-packages.txt; scripts/env.sh puts that prefix on CMAKE_PREFIX_PATH.
@@ -27,7 +28,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS hexapod_msgs hexapod_description std_msgs geometry_msgs roscpp nodelet sensor_msgs nav_msgs
-    visualization_msgs
+    visualization_msgs tf2_ros diagnostic_msgs diagnostic_updater
   DEPENDS EIGEN3)
 
 # ---- ROS-free core --------------------------------------------------------------------------------
@@ -40,6 +41,7 @@ add_library(${PROJECT_NAME}_core
   src/balance_controller.cpp
   src/body_trajectory.cpp
   src/joint_command.cpp
+  src/contact_detector.cpp
   src/controller.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 # The core needs only hexapod_description's library (no roscpp): hexapod_description_LIBRARIES, set by
@@ -69,7 +71,7 @@ install(TARGETS hexapod_control_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_D
 
 # ---- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  foreach(t kinematics gait foothold swing balance controller)
+  foreach(t kinematics gait foothold swing balance controller contact_detector)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core NLopt::nlopt gtest_main)
     target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE

@@ -20,6 +20,9 @@
   <depend>visualization_msgs</depend>
   <depend>angles</depend>
   <depend>tf2_eigen</depend>
+  <depend>tf2_ros</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>nlopt</depend>
   <!-- eiquadprog (LGPL-3, dynamically linked): the rosdep key; the library itself comes as a PyPI C++ wheel,

@@ -81,20 +81,23 @@ int main() {
     Controller::Config cfg;
     cfg.stand_up_duration = 0.0;
     Controller c(robot, cfg);
-    RobotState s = c.nominalStandingState();
+    const SensorData standing = c.nominalStandingSensors();
+    SensorData s = standing;
     VelocityCommand v;
     v.vx = 0.2;
     std::vector<double> us;
-    double t = 0.0;
-    for (int k = 0; k < 30000; ++k) {
-      // contacts follow the schedule so that the gait keeps cycling (swing legs lose contact)
-      for (int i = 0; i < robot.numLegs(); ++i)
-        s.contacts[i].in_contact = !(c.legs()[i].scheduled_swing && c.legs()[i].swing_phase < 0.9);
+    const int init_ticks = static_cast<int>(cfg.estimator.init_duration * 1000) + 20;
+    for (int k = 0; k < 30000 + init_ticks; ++k) {
+      // the feet's loads follow the schedule so that the gait keeps cycling (swing legs unload)
+      for (int i = 0; i < robot.numLegs(); ++i) {
+        const bool loaded = !(c.legs()[i].scheduled_swing && c.legs()[i].swing_phase < 0.9);
+        s.tau.segment<3>(3 * i) = loaded ? Eigen::Vector3d(standing.tau.segment<3>(3 * i)) : Eigen::Vector3d::Zero();
+      }
+      s.stamp = k * 0.001;
+      s.tick = k;
       const auto t0 = Clock::now();
-      const JointCommandData out = c.update(s, k < 10 ? VelocityCommand() : v, t);
-      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      s.position.x() += 0.2 * 0.001 * (k >= 10);
-      t += 0.001;
+      const JointCommandData out = c.update(s, k < init_ticks + 10 ? VelocityCommand() : v);
+      if (k >= init_ticks) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
       if (!out.effort.allFinite()) return 1;
     }
     const Stats st = stats(us);

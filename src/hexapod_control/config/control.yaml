@@ -46,9 +46,6 @@ joints:
 controller:
   nominal_reach: 0.24       # [m] foot from the hip yaw axis
   stand_up_duration: 2.0    # [s]
-  contact_min_normal_z: 0.5
-  contact_min_force: 1.0    # [N]
-  contact_debounce: 0.02    # [s]
   early_touchdown_phase: 0.5
   dls_lambda: 0.02          # [m]
   max_vx: 0.3               # [m/s]
@@ -57,20 +54,38 @@ controller:
   stop_delay: 0.2           # [s]
   max_step: 0.2             # Eq. 3 step clamp [m]
   fit_stance_plane_tilt: false
-  teleport_distance: 0.15   # [m] body jump in one tick (sim reset/load_terrain) -> restart with a stand-up
+contact:                    # touchdown from joint torques: vertical ground force f = -R J^-T tau, low-passed
+  force_on: 20.0            # [N] above: contact (a standing foot carries ~57 N; a swinging leg's own
+                            #     dynamics stay under 10 N)
+  force_off: 10.0           # [N] below (for debounce): no contact
+  filter_time_constant: 0.004  # [s] against the torque noise (2 % of the 60 N m limit ~ 6 N of force)
+  debounce: 0.02            # [s]
+estimator:                  # EKF: IMU + stance-leg kinematics (docs/estimation.md); noise as sim.yaml's
+  gyro_noise_density: 2.4e-4   # [rad/s/sqrt(Hz)] BMI088 gyro 0.014 deg/s/sqrt(Hz)
+  accel_noise_density: 1.7e-3  # [m/s^2/sqrt(Hz)] BMI088 accelerometer 175 ug/sqrt(Hz)
+  gyro_bias_walk: 1.0e-5    # [rad/s^2/sqrt(Hz)]
+  accel_bias_walk: 1.0e-4   # [m/s^3/sqrt(Hz)]
+  foot_walk: 1.0e-3         # [m/sqrt(s)] stance foot position random walk
+  encoder_sigma: 4.0e-4     # [rad] 14-bit quantisation (1.1e-4 rms) plus backlash
+  kinematic_sigma: 3.0e-3   # [m] foot position model error (rolling sphere foot, link flex)
+  slip_gate: 16.27          # chi^2(3) at 99.9 %: a stance foot beyond it is taken as slipping
+  init_duration: 0.5        # [s] standing still at start-up: gyro bias and gravity direction
+  init_max_rate: 0.05       # [rad/s] more rotation than this during init restarts it
+  imu_timeout: 0.02         # [s] without IMU samples: kinematics only (diagnostics say so)
+  initial_gyro_bias_sigma: 5.3e-3   # [rad/s] 0.3 deg/s
+  initial_accel_bias_sigma: 0.05    # [m/s^2]
+frames:
+  odom: odom
+  base: base_link
 node:
-  stale_timeout: 0.1        # [s] sim time: IMU / odometry older than this -> damping stance
-  input: low_state          # low_state: /low_state (joints, IMU, contacts of a tick in one message);
-                            # sensor_topics: /joint_states + /imu/data + /foot_contacts of one stamp, for a
-                            # driver that publishes the standard topics at the control rate (with bullet_sim:
-                            # set its rates/joint_states and rates/imu to 1000)
-  low_state_timeout: 0.5    # [s] wall time without a tick's state while running -> damping command
-  odom_period_ticks: 5      # lockstep: /ground_truth/odom comes every N ticks (sim default 200 Hz) and those
-                            # ticks wait for it; 0: never wait
-  sync_wait: 0.02           # [s] wall: a tick whose odometry has not come by then runs without it
+  input: low_state          # low_state: /low_state (encoders, joint torques, IMU of a tick in one message);
+                            # sensor_topics: /joint_states + /imu/data of one stamp, for a driver that
+                            # publishes the standard topics at the control rate (with bullet_sim: set its
+                            # rates/joint_states and rates/imu to 1000)
   plan_deadline: 0.15       # [s] after the lift-off: later plans are ignored (blind step)
   max_adjustment: 0.0       # Delta h_lim sent with each request; <= 0: the planner's default
   use_elevation_map: true   # Eq. 3 heights from /elevation_map when it covers the foothold
   elevation_map_timeout: 1.0  # [s]
+  odometry_rate: 200.0      # [Hz] sim time: the estimate on TF odom -> base_link and /odometry
   gait_state_rate: 100.0    # [Hz] sim time
   marker_rate: 10.0         # [Hz] sim time; 0 disables the markers

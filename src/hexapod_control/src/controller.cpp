@@ -29,14 +29,14 @@ void Controller::Config::validate() const {
   body.validate();
   joints.validate();
   check("nominal_reach", nominal_reach, 0.05, 1.0, "m");
-  check("teleport_distance", teleport_distance, 0.01, 100.0, "m");
-  check("contact_min_force", contact_min_force, 0.0, 1000.0, "N");
+  contact.validate();
+  estimator.validate();
+  check("plan_deadline", plan_deadline, 0.0, 10.0, "s");
+  check("elevation_map_timeout", elevation_map_timeout, 1e-3, 3600.0, "s");
   check("stand_up_duration", stand_up_duration, 0.0, 20.0, "s");
   check("stop_delay", stop_delay, 0.0, 5.0, "s");
   // the ones in [0, 1]
-  const std::pair<const char*, double> unit_range[] = {{"contact_min_normal_z", contact_min_normal_z},
-                                                       {"contact_debounce", contact_debounce},
-                                                       {"early_touchdown_phase", early_touchdown_phase},
+  const std::pair<const char*, double> unit_range[] = {{"early_touchdown_phase", early_touchdown_phase},
                                                        {"dls_lambda", dls_lambda}};
   for (const auto& [name, v] : unit_range) check(name, v, 0.0, 1.0, "");
   // command limits: |vx|, |vy| [m/s] and |yaw rate| [rad/s]
@@ -45,11 +45,11 @@ void Controller::Config::validate() const {
   for (int k = 0; k < 3; ++k) check(limit_names[k], limits[k], 0.0, highest[k], k < 2 ? "m/s" : "rad/s");
 }
 
-Controller::Controller(const hexapod_description::RobotDescription& robot, const Config& config,
-                       std::unique_ptr<StateEstimator> estimator)
+Controller::Controller(const hexapod_description::RobotDescription& robot, const Config& config)
     : robot_(robot),
       config_(withGaitTable(config, robot)),
-      estimator_(estimator ? std::move(estimator) : std::make_unique<GroundTruthEstimator>()),
+      contacts_(config.contact, robot.numLegs()),
+      estimator_(robot, config.estimator),
       gait_(config_.gait, robot.numLegs()),
       preplanner_(config.preplanner),
       impedance_(config.impedance),
@@ -65,6 +65,7 @@ Controller::Controller(const hexapod_description::RobotDescription& robot, const
   swing_start_time_.assign(n, 0.0);
   stand_start_.assign(n, Eigen::Vector3d::Zero());
   q_.assign(n, Eigen::Vector3d::Zero());
+  stance_.assign(n, true);
 }
 
 Eigen::Vector3d Controller::nominalFoot(int leg) const {
@@ -75,18 +76,19 @@ Eigen::Vector3d Controller::nominalFoot(int leg) const {
   return p;
 }
 
-RobotState Controller::nominalStandingState(double normal_force) const {
-  RobotState s;
-  s.position = Eigen::Vector3d(0, 0, config_.body.body_height);
+SensorData Controller::nominalStandingSensors(double normal_force) const {
+  SensorData s;
   s.q.setZero(robot_.numJoints());
   s.qd.setZero(robot_.numJoints());
-  s.contacts.resize(robot_.numLegs());
+  s.tau.setZero(robot_.numJoints());
+  s.imu_valid = true;
+  s.accel = Eigen::Vector3d(0, 0, config_.estimator.gravity);  // at rest, level: the specific force is up
   for (int i = 0; i < robot_.numLegs(); ++i) {
     Eigen::Vector3d q;
     kin_[i].inverse(nominalFoot(i) - robot_.legs[i].hip_position, q);
     s.q.segment<3>(3 * i) = q;
-    s.contacts[i].in_contact = true;
-    s.contacts[i].normal_force = normal_force;
+    // the foot pushes down with normal_force: tau = J^T f_applied (Eq. 22)
+    s.tau.segment<3>(3 * i) = kin_[i].jacobian(q).transpose() * Eigen::Vector3d(0, 0, -normal_force);
   }
   return s;
 }
@@ -101,21 +103,17 @@ int Controller::groupOf(const std::vector<int>& legs) const {
   return -1;
 }
 
-void Controller::updateContacts(const RobotState& m, double dt) {
-  for (int i = 0; i < robot_.numLegs(); ++i) {
-    bool raw = true;  // without contact sensing every foot counts as on the ground
-    if (static_cast<int>(m.contacts.size()) == robot_.numLegs()) {
-      const auto& c = m.contacts[i];
-      raw = c.in_contact && c.normal.z() >= config_.contact_min_normal_z && c.normal_force >= config_.contact_min_force;
-    }
-    if (raw) {
-      legs_[i].contact = true;
-      contact_lost_time_[i] = 0.0;
-    } else {
-      contact_lost_time_[i] += dt;
-      if (contact_lost_time_[i] >= config_.contact_debounce) legs_[i].contact = false;
-    }
+void Controller::setElevationMap(std::shared_ptr<const hexapod_description::TerrainGrid> map, double stamp) {
+  map_ = std::move(map);
+  map_stamp_ = stamp;
+}
+
+double Controller::heightAt(double x, double y) const {
+  if (map_) {
+    if (t_prev_ - map_stamp_ > config_.elevation_map_timeout) return std::numeric_limits<double>::quiet_NaN();
+    return map_->heightAt(Eigen::Vector2d(x, y));
   }
+  return height_ ? height_(x, y) : std::numeric_limits<double>::quiet_NaN();
 }
 
 Eigen::Vector3d Controller::stancePlane() const {
@@ -131,15 +129,17 @@ Eigen::Vector3d Controller::stancePlane() const {
 }
 
 Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
-  const BodyState& e = estimator_->estimate();
+  const BodyState& e = estimator_.estimate();
   const Eigen::Vector3d p = preplanner_.preplan(e.position, e.rotation, nominalFoot(leg), e.velocity,
                                                 e.angular_velocity, body_.desiredVelocity(),
                                                 body_.desiredAngularVelocity(), config_.gait.stance_duration,
                                                 config_.gait.swing_duration, t_sw_i);
-  return FootholdPreplanner::withHeight(p, height_, robot_.legs[leg].foot_radius, stancePlane());
+  const HeightFunction h = map_ || height_ ? HeightFunction([this](double x, double y) { return heightAt(x, y); })
+                                           : HeightFunction();
+  return FootholdPreplanner::withHeight(p, h, robot_.legs[leg].foot_radius, stancePlane());
 }
 
-void Controller::startStandUp(const RobotState& /*m*/) {
+void Controller::startStandUp() {
   mode_ = Mode::kStandingUp;
   t_mode_ = t_prev_;
   for (int i = 0; i < robot_.numLegs(); ++i) {
@@ -150,7 +150,7 @@ void Controller::startStandUp(const RobotState& /*m*/) {
 
 void Controller::startStanding() {
   mode_ = Mode::kStanding;
-  const BodyState& e = estimator_->estimate();
+  const BodyState& e = estimator_.estimate();
   for (auto& l : legs_) {
     l.mode = LegMode::kStance;
     l.target = l.foot;
@@ -174,6 +174,7 @@ void Controller::setDamping(bool on) {
 void Controller::onLiftOff(const std::vector<int>& lifted, double t) {
   ++step_id_;
   ++blind_steps_;
+  lift_off_time_ = t;
   swing_legs_ = lifted;
   swing_group_ = groupOf(lifted);
   FootholdRequestData req;
@@ -193,8 +194,17 @@ void Controller::onLiftOff(const std::vector<int>& lifted, double t) {
   if (request_cb_) request_cb_(req);
 }
 
-bool Controller::applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds) {
-  if (step_id != step_id_ || legs.size() != footholds.size() || mode_ != Mode::kWalking) return false;
+Controller::PlanVerdict Controller::applyPlan(unsigned step_id, const std::vector<int>& legs,
+                                             const std::vector<Eigen::Vector3d>& footholds) {
+  if (step_id != step_id_) {
+    ++plans_wrong_step_;
+    return PlanVerdict::kWrongStep;
+  }
+  if (t_prev_ - lift_off_time_ > config_.plan_deadline) {
+    ++plans_late_;
+    return PlanVerdict::kLate;
+  }
+  if (legs.size() != footholds.size() || mode_ != Mode::kWalking) return PlanVerdict::kRejected;
   std::vector<Eigen::Vector3d> opt, pre;
   double remaining = 0.0;
   for (size_t k = 0; k < legs.size(); ++k) {
@@ -207,43 +217,73 @@ bool Controller::applyPlan(unsigned step_id, const std::vector<int>& legs, const
     pre.push_back(legs_[i].preplanned);
     remaining = std::max(remaining, config_.gait.swing_duration * (1.0 - gait_.swingPhase(i)));
   }
-  if (opt.empty()) return false;
+  if (opt.empty()) return PlanVerdict::kRejected;
   // Eq. 12 (with the mean; docs/control.md), blended by a cubic over the rest of the swing.
   body_.addCorrection(BodyTrajectory::correctionFromFootholds(opt, pre), remaining);
   ++planned_steps_;
   if (blind_steps_ > 0) --blind_steps_;
-  return true;
+  return PlanVerdict::kApplied;
 }
 
-JointCommandData Controller::update(const RobotState& m, const VelocityCommand& cmd_in, double t) {
+void Controller::restart() {
+  gait_ = GaitScheduler(config_.gait, robot_.numLegs());
+  for (auto& l : legs_) l.mode = LegMode::kStance;
+  if (mode_ != Mode::kDamping) mode_ = Mode::kIdle;
+  estimator_.reset();
+  contacts_.reset();
+  q_hold_.resize(0);
+  have_t_ = false;
+}
+
+JointCommandData Controller::update(const SensorData& m, const VelocityCommand& cmd_in) {
   const int n = robot_.numLegs();
+  const int nj = robot_.numJoints();
+  const double t = m.stamp;
   JointCommandData out;
-  out.resize(robot_.numJoints());
-  if (have_t_ && (t < t_prev_ || (m.position - last_position_).norm() > config_.teleport_distance)) {
-    // Teleported (simulator reset) or time went back: forget the gait, the support points and the reference.
+  out.resize(nj);
+  if (have_t_ && (t < t_prev_ || m.epoch != epoch_)) {
+    // Teleported (the simulator's reset / new terrain) or time went back: forget the gait, the support points,
+    // the reference and the estimate.
     ++restarts_;
-    gait_ = GaitScheduler(config_.gait, robot_.numLegs());
-    for (auto& l : legs_) l.mode = LegMode::kStance;
-    if (mode_ != Mode::kDamping) mode_ = Mode::kIdle;
-    have_t_ = false;
+    restart();
   }
-  last_position_ = m.position;
+  epoch_ = m.epoch;
   const double dt = have_t_ ? std::clamp(t - t_prev_, 0.0, 0.05) : 0.0;
   t_prev_ = t;
   have_t_ = true;
-  const BodyState& e = estimator_->update(m, t);
-  const Eigen::Matrix3d& R = e.rotation;
+  // Joint readings: a non-finite one keeps the last finite value (the estimator counts and gates it too).
+  if (q_last_.size() != nj) q_last_ = Eigen::VectorXd::Zero(nj);
+  for (int k = 0; k < nj && k < m.q.size(); ++k)
+    if (std::isfinite(m.q[k])) q_last_[k] = m.q[k];
+  const bool have_qd = m.qd.size() == nj;
   std::vector<Eigen::Vector3d> qd(n);
   for (int i = 0; i < n; ++i) {
-    q_[i] = m.q.segment<3>(3 * i);
-    qd[i] = m.qd.size() == m.q.size() ? Eigen::Vector3d(m.qd.segment<3>(3 * i)) : Eigen::Vector3d::Zero();
-    legs_[i].foot = e.position + R * (robot_.legs[i].hip_position + kin_[i].forward(q_[i]));
+    q_[i] = q_last_.segment<3>(3 * i);
+    qd[i] = have_qd ? Eigen::Vector3d(m.qd.segment<3>(3 * i)) : Eigen::Vector3d::Zero();
+    if (!qd[i].allFinite()) qd[i].setZero();
   }
-  updateContacts(m, dt);
-  cmd_.vx = std::clamp(finiteOr0(cmd_in.vx), -config_.max_vx, config_.max_vx);
-  cmd_.vy = std::clamp(finiteOr0(cmd_in.vy), -config_.max_vy, config_.max_vy);
-  cmd_.yaw_rate = std::clamp(finiteOr0(cmd_in.yaw_rate), -config_.max_yaw_rate, config_.max_yaw_rate);
+  // Contacts from the joint torques, with the attitude of the last estimate.
+  if (m.tau.size() == nj) contacts_.update(kin_, q_last_, m.tau, estimator_.estimate().rotation, dt);
+  for (int i = 0; i < n; ++i) legs_[i].contact = contacts_.contact(i);
+  // The estimator takes the support legs as fixed (all six until the gait lifts some).
+  for (int i = 0; i < n; ++i) stance_[i] = legs_[i].mode == LegMode::kStance;
+  estimator_.update(m, stance_);
+  const BodyState& e = estimator_.estimate();
+  const Eigen::Matrix3d& R = e.rotation;
+  for (int i = 0; i < n; ++i) legs_[i].foot = e.position + R * (robot_.legs[i].hip_position + kin_[i].forward(q_[i]));
+  const VelocityCommand clamped{std::clamp(finiteOr0(cmd_in.vx), -config_.max_vx, config_.max_vx),
+                                std::clamp(finiteOr0(cmd_in.vy), -config_.max_vy, config_.max_vy),
+                                std::clamp(finiteOr0(cmd_in.yaw_rate), -config_.max_yaw_rate, config_.max_yaw_rate)};
+  if (clamped.vx != cmd_in.vx || clamped.vy != cmd_in.vy || clamped.yaw_rate != cmd_in.yaw_rate) ++commands_clamped_;
+  cmd_ = clamped;
 
+  if (!estimator_.ready() && !damping_) {
+    // No estimate yet: hold the joints where they were at the first tick (the robot stands still meanwhile).
+    if (q_hold_.size() != nj) q_hold_ = q_last_;
+    mode_ = Mode::kIdle;
+    out = JointCommandData::hold(q_hold_, config_.joints.stand_up_kp, config_.joints.stand_up_kd);
+    return out;
+  }
   if (damping_) {
     mode_ = Mode::kDamping;
     for (int i = 0; i < n; ++i)
@@ -251,7 +291,7 @@ JointCommandData Controller::update(const RobotState& m, const VelocityCommand& 
                    Eigen::Vector3d::Zero(), 3 * i, out);
     return out;
   }
-  if (mode_ == Mode::kIdle) startStandUp(m);
+  if (mode_ == Mode::kIdle) startStandUp();
 
   if (mode_ == Mode::kStandingUp) {
     const double T = config_.stand_up_duration;

@@ -1,32 +1,68 @@
-// Controller composition without physics: stand-up reaches the nominal stance targets, walking emits one
-// foothold request per lift-off with Eq. 3 targets, plans are accepted for the current step only, torques
-// stay inside the clamp, damping mode commands kp = 0.
+// Controller composition without physics, fed the sensors of a robot standing still: it holds the joints until
+// the estimator is ready, stand-up reaches the nominal stance targets, walking emits one foothold request per
+// lift-off with Eq. 3 targets, plans are accepted for the current step within their deadline only, torques stay
+// inside the clamp, damping mode commands kp = 0, a new epoch restarts everything.
 #include "hexapod_control/controller.h"
 #include "test_robot.h"
 
 #include <gtest/gtest.h>
 
 using hexapod_control::Controller;
-using hexapod_control::RobotState;
+using hexapod_control::SensorData;
 using hexapod_control::VelocityCommand;
 
 namespace {
-RobotState nominalState(const Controller& c) { return c.nominalStandingState(); }
+SensorData nominalState(const Controller& c) { return c.nominalStandingSensors(); }
+/// Feeds `s` (a robot standing still) from time t for `seconds`, 1 kHz; returns the last command.
+hexapod_control::JointCommandData feed(Controller& c, SensorData& s, double& t, double seconds,
+                                       const VelocityCommand& v = VelocityCommand()) {
+  hexapod_control::JointCommandData out;
+  for (int k = 0; k < static_cast<int>(std::lround(seconds * 1000.0)); ++k) {
+    s.stamp = t;
+    out = c.update(s, v);
+    t += 0.001;
+    ++s.tick;
+  }
+  return out;
+}
+/// Until the estimator is ready (it initialises on the robot standing still).
+void initialise(Controller& c, SensorData& s, double& t) {
+  feed(c, s, t, c.config().estimator.init_duration + 0.01);
+  ASSERT_TRUE(c.estimator().ready());
+}
 }  // namespace
+
+TEST(Controller, HoldsTheJointsUntilTheEstimatorIsReady) {
+  Controller::Config cfg;
+  Controller c(hexapod_control::test::robot(), cfg);
+  SensorData s = nominalState(c);
+  const Eigen::VectorXd q0 = s.q;
+  double t = 0.0;
+  const auto cmd = feed(c, s, t, 0.5 * cfg.estimator.init_duration);
+  EXPECT_FALSE(c.estimator().ready());
+  EXPECT_EQ(c.mode(), Controller::Mode::kIdle);
+  EXPECT_LT((cmd.position - q0).norm(), 1e-12);
+  EXPECT_EQ(cmd.kp.minCoeff(), cfg.joints.stand_up_kp);
+  feed(c, s, t, cfg.estimator.init_duration);
+  EXPECT_TRUE(c.estimator().ready());
+  EXPECT_EQ(c.mode(), Controller::Mode::kStandingUp);
+  // every foot carries 40 N in nominalStandingSensors(): the torque-based detector sees all six in contact
+  for (const auto& l : c.legs()) EXPECT_TRUE(l.contact);
+  // the estimate: level, at the origin, the body at its nominal height above the ground under the feet
+  EXPECT_NEAR(c.bodyEstimate().position.head<2>().norm(), 0.0, 1e-3);
+  EXPECT_NEAR(c.bodyEstimate().position.z(), cfg.body.body_height, 2e-3);
+}
 
 TEST(Controller, StandsUpToTheNominalStance) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.5;
   Controller c(hexapod_control::test::robot(), cfg);
-  RobotState s = nominalState(c);
+  SensorData s = nominalState(c);
   const Eigen::VectorXd q_nominal = s.q;
-  s.q *= 0.5;  // start elsewhere
-  auto cmd = c.update(s, VelocityCommand(), 0.0);
+  double t = 0.0;
+  initialise(c, s, t);
   EXPECT_EQ(c.mode(), Controller::Mode::kStandingUp);
-  for (int k = 1; k <= 600; ++k) {
-    if (k == 400) s.q = q_nominal;  // the robot followed the stand-up trajectory
-    cmd = c.update(s, VelocityCommand(), k * 0.001);
-  }
+  auto cmd = feed(c, s, t, 0.6);
   EXPECT_EQ(c.mode(), Controller::Mode::kStanding);
   EXPECT_LT((cmd.position - q_nominal).norm(), 1e-6);
   EXPECT_LE(cmd.effort.cwiseAbs().maxCoeff(), cfg.joints.torque_limit + 1e-12);
@@ -43,19 +79,20 @@ TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
   Controller c(hexapod_control::test::robot(), cfg);
   std::vector<hexapod_control::FootholdRequestData> reqs;
   c.setFootholdRequestCallback([&](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
-  RobotState s = nominalState(c);
-  c.update(s, VelocityCommand(), 0.0);
+  SensorData s = nominalState(c);
+  double t = 0.0;
+  initialise(c, s, t);
+  feed(c, s, t, 0.002);  // stand-up of zero duration
   VelocityCommand v;
   v.vx = 0.2;
-  double t = 0.0;
-  for (int k = 0; k < 5; ++k) c.update(s, v, t += 0.001);
+  feed(c, s, t, 0.005, v);
   ASSERT_EQ(c.mode(), Controller::Mode::kWalking);
   ASSERT_EQ(reqs.size(), 1u);
   EXPECT_EQ(reqs[0].swing_group, 0);
   EXPECT_EQ(reqs[0].legs, hexapod_control::test::robot().tripod_groups[0]);
   for (size_t k = 0; k < 3; ++k) {
     const int i = reqs[0].legs[k];
-    const Eigen::Vector3d nominal = s.position + c.nominalFoot(i);
+    const Eigen::Vector3d nominal = c.bodyEstimate().position + c.nominalFoot(i);
     // Eq. 3 at lift-off with v = 0: nominal + T_sw * v_d (v_d still ramping: between 0 and 0.2)
     EXPECT_GE(reqs[0].preplanned[k].x() - nominal.x(), -1e-9);
     EXPECT_LE(reqs[0].preplanned[k].x() - nominal.x(), cfg.gait.swing_duration * 0.2 + 1e-9);
@@ -63,8 +100,9 @@ TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
   }
   std::vector<Eigen::Vector3d> plan = reqs[0].preplanned;
   for (auto& p : plan) p.x() += 0.03;
-  EXPECT_FALSE(c.applyPlan(reqs[0].step_id + 1, reqs[0].legs, plan));
-  EXPECT_TRUE(c.applyPlan(reqs[0].step_id, reqs[0].legs, plan));
+  EXPECT_EQ(c.applyPlan(reqs[0].step_id + 1, reqs[0].legs, plan), Controller::PlanVerdict::kWrongStep);
+  EXPECT_EQ(c.plansWrongStep(), 1u);
+  EXPECT_EQ(c.applyPlan(reqs[0].step_id, reqs[0].legs, plan), Controller::PlanVerdict::kApplied);
   EXPECT_EQ(c.plannedSteps(), 1u);
   for (int i : reqs[0].legs) {
     EXPECT_TRUE(c.legs()[i].planned_target);
@@ -72,29 +110,53 @@ TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
   }
   // the planned target stays fixed for the swing (Eq. 3 no longer recomputes it)
   const Eigen::Vector3d body_before = c.bodyTarget().position;
-  for (int k = 0; k < 100; ++k) c.update(s, v, t += 0.001);
+  feed(c, s, t, 0.1, v);
   for (int i : reqs[0].legs) EXPECT_NEAR(c.legs()[i].target.x(), plan[i / 2].x(), 1e-12);
   // Eq. 12 (mean): by the end of the swing the body reference is shifted by the mean offset, 0.03 m, on top of
   // the commanded motion (compared with a second controller that got no plan).
   Controller blind(hexapod_control::test::robot(), cfg);
+  SensorData sb = nominalState(blind);
   double tb = 0.0;
-  blind.update(s, VelocityCommand(), 0.0);
-  for (int k = 0; k < 105; ++k) blind.update(s, v, tb += 0.001);  // the same walking time as c
+  initialise(blind, sb, tb);
+  feed(blind, sb, tb, 0.002);
+  feed(blind, sb, tb, 0.105, v);  // the same walking time as c
   for (int k = 0; k < 300; ++k) {
-    c.update(s, v, t += 0.001);
-    blind.update(s, v, tb += 0.001);
+    feed(c, s, t, 0.001, v);
+    feed(blind, sb, tb, 0.001, v);
   }
   EXPECT_NEAR(c.bodyTarget().position.x() - blind.bodyTarget().position.x(), 0.03, 1e-3);
   EXPECT_NEAR(c.bodyTarget().position.y() - blind.bodyTarget().position.y(), 0.0, 1e-9);
   EXPECT_GT(c.bodyTarget().position.x(), body_before.x());
 }
 
+TEST(Controller, PlansPastTheirDeadlineAreIgnored) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  cfg.plan_deadline = 0.05;
+  Controller c(hexapod_control::test::robot(), cfg);
+  std::vector<hexapod_control::FootholdRequestData> reqs;
+  c.setFootholdRequestCallback([&](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
+  SensorData s = nominalState(c);
+  double t = 0.0;
+  initialise(c, s, t);
+  feed(c, s, t, 0.002);
+  VelocityCommand v;
+  v.vx = 0.2;
+  feed(c, s, t, 0.005, v);
+  ASSERT_EQ(reqs.size(), 1u);
+  feed(c, s, t, 0.06, v);  // past the 0.05 s deadline (the swing lasts 0.3 s)
+  EXPECT_EQ(c.applyPlan(reqs[0].step_id, reqs[0].legs, reqs[0].preplanned), Controller::PlanVerdict::kLate);
+  EXPECT_EQ(c.plansLate(), 1u);
+  EXPECT_EQ(c.plannedSteps(), 0u);
+}
+
 TEST(Controller, DampingCommandsNoStiffness) {
   Controller c(hexapod_control::test::robot(), Controller::Config{});
-  RobotState s = nominalState(c);
-  c.update(s, VelocityCommand(), 0.0);
+  SensorData s = nominalState(c);
+  double t = 0.0;
+  initialise(c, s, t);
   c.setDamping(true);
-  const auto cmd = c.update(s, VelocityCommand(), 0.001);
+  const auto cmd = feed(c, s, t, 0.001);
   EXPECT_EQ(c.mode(), Controller::Mode::kDamping);
   EXPECT_EQ(cmd.kp.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(cmd.kd.minCoeff(), 0.0);
@@ -103,31 +165,52 @@ TEST(Controller, DampingCommandsNoStiffness) {
 
 TEST(Controller, NonFiniteCommandIsZeroedAndLimitsClamp) {
   Controller c(hexapod_control::test::robot(), Controller::Config{});
-  RobotState s = nominalState(c);
+  SensorData s = nominalState(c);
   VelocityCommand v;
   v.vx = std::numeric_limits<double>::quiet_NaN();
   v.vy = 5.0;
   v.yaw_rate = -9.0;
-  c.update(s, v, 0.0);
+  c.update(s, v);
+  EXPECT_EQ(c.commandsClamped(), 1u);
   EXPECT_EQ(c.clampedCommand().vx, 0.0);
   EXPECT_EQ(c.clampedCommand().vy, c.config().max_vy);
   EXPECT_EQ(c.clampedCommand().yaw_rate, -c.config().max_yaw_rate);
 }
 
-TEST(Controller, TeleportRestartsWithAStandUp) {
+TEST(Controller, NewEpochRestartsTheEstimatorAndTheStandUp) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.2;
   Controller c(hexapod_control::test::robot(), cfg);
-  RobotState s = nominalState(c);
+  SensorData s = nominalState(c);
   double t = 0.0;
-  for (int k = 0; k < 300; ++k) c.update(s, VelocityCommand(), t += 0.001);
+  initialise(c, s, t);
+  feed(c, s, t, 0.3);
   ASSERT_EQ(c.mode(), Controller::Mode::kStanding);
-  s.position.x() += 2.0;  // the simulator respawned the robot elsewhere
-  c.update(s, VelocityCommand(), t += 0.001);
-  EXPECT_EQ(c.mode(), Controller::Mode::kStandingUp);
+  ++s.epoch;  // the simulator respawned the robot
+  feed(c, s, t, 0.001);
+  EXPECT_EQ(c.mode(), Controller::Mode::kIdle);
+  EXPECT_FALSE(c.estimator().ready());
   EXPECT_EQ(c.restarts(), 1u);
-  for (int k = 0; k < 300; ++k) c.update(s, VelocityCommand(), t += 0.001);
+  initialise(c, s, t);
+  feed(c, s, t, 0.3);
   EXPECT_EQ(c.mode(), Controller::Mode::kStanding);
-  EXPECT_NEAR(c.bodyTarget().position.x(), 2.0, 1e-6);  // the reference restarted at the new pose
   for (const auto& l : c.legs()) EXPECT_NEAR(l.target.x(), l.foot.x(), 1e-9);
+}
+
+TEST(Controller, NonFiniteJointReadingKeepsTheLastValue) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  Controller c(hexapod_control::test::robot(), cfg);
+  SensorData s = nominalState(c);
+  double t = 0.0;
+  initialise(c, s, t);
+  const auto before = feed(c, s, t, 0.01);
+  SensorData bad = s;
+  bad.q[4] = std::numeric_limits<double>::quiet_NaN();
+  bad.tau[4] = std::numeric_limits<double>::infinity();
+  const auto cmd = feed(c, bad, t, 0.001);
+  EXPECT_TRUE(cmd.position.allFinite());
+  EXPECT_TRUE(cmd.effort.allFinite());
+  EXPECT_LT((cmd.position - before.position).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_TRUE(c.bodyEstimate().position.allFinite());
 }

@@ -83,10 +83,31 @@ double legClearance(const hexapod_sim::Simulator& sim, const hexapod_description
   return best;
 }
 
-// The controller's measured state is the simulator's ground truth (the contacts are the same type).
-hexapod_control::RobotState toRobotState(const hexapod_sim::SimState& st) {
-  return {st.base_position, st.base_orientation, st.base_linear_velocity, st.base_angular_velocity_world,
-          st.q, st.qd, st.feet};
+hexapod_sim::SensorProfile profileNamed(const std::string& name) {
+  if (name == "realistic") return hexapod_sim::SensorProfile::realistic();
+  if (name == "ideal") return hexapod_sim::SensorProfile::ideal();
+  throw std::invalid_argument("Scenario.sensor_profile = '" + name + "': allowed realistic, ideal");
+}
+
+double rollOf(const Eigen::Matrix3d& r) { return std::atan2(r(2, 1), r(2, 2)); }
+double pitchOf(const Eigen::Matrix3d& r) { return std::asin(std::clamp(-r(2, 0), -1.0, 1.0)); }
+double yawOfR(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
+
+/// The estimate's error against the truth at one tick.
+struct EstimateError {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< estimate - truth [m]
+  double yaw = 0.0, roll = 0.0, pitch = 0.0;           ///< estimate - truth [rad], wrapped
+  double velocity = 0.0;                               ///< |v_est - v_true| [m/s]
+};
+EstimateError estimateError(const hexapod_control::BodyState& e, const hexapod_sim::SimState& st) {
+  EstimateError d;
+  const Eigen::Matrix3d rt = st.base_orientation.toRotationMatrix();
+  d.position = e.position - st.base_position;
+  d.yaw = std::remainder(yawOfR(e.rotation) - yawOfR(rt), 2 * M_PI);
+  d.roll = std::remainder(rollOf(e.rotation) - rollOf(rt), 2 * M_PI);
+  d.pitch = pitchOf(e.rotation) - pitchOf(rt);
+  d.velocity = (e.velocity - st.base_linear_velocity).norm();
+  return d;
 }
 
 }  // namespace
@@ -103,7 +124,11 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
   sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
   sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
+  const hexapod_sim::SensorProfile profile = profileNamed(s.sensor_profile);
+  sc.actuators = profile.actuators;
   hexapod_sim::Simulator sim(robot, terrain, sc);
+  hexapod_sim::SensorModel sensors(profile, sim.jointEffort(), sc.dt, s.sensor_seed);
+  hexapod_description::SensorData measured = sensors.measure(sim.state());
   Controller ctrl(robot, s.controller);
   if (!s.blind && s.use_true_heights)
     ctrl.setHeightFunction([&terrain](double x, double y) { return hexapod_sim::terrainHeightAt(terrain, x, y); });
@@ -125,6 +150,10 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   std::vector<bool> contact(robot.numLegs());
   std::vector<double> slip(robot.numLegs());
   std::vector<Eigen::Vector3d> cpoint(robot.numLegs());
+  EstimateError err0, err;
+  bool have_err0 = false, err_final = false;
+  double rp_sq = 0.0, vel_sq = 0.0;
+  long err_n = 0;
   try {
     while (sim.time() < t_end) {
       const hexapod_sim::SimState& st = sim.state();
@@ -165,8 +194,20 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
         }
       }
       const auto c0 = std::chrono::steady_clock::now();
-      const hexapod_description::JointCommandData jc = ctrl.update(toRobotState(st), cmd, t);
+      const hexapod_description::JointCommandData jc = ctrl.update(measured, cmd);
       tick_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count());
+      // the estimate of this tick against the truth of this tick, over the command window
+      if (commanding && !err_final && ctrl.estimator().ready()) {
+        err = estimateError(ctrl.bodyEstimate(), st);
+        if (!have_err0) {
+          err0 = err;
+          have_err0 = true;
+        }
+        rp_sq += err.roll * err.roll + err.pitch * err.pitch;
+        vel_sq += err.velocity * err.velocity;
+        err_n += 1;
+        if (t >= t_cmd1 || stopped_early) err_final = true;
+      }
       std::string why;
       if (!sim.setCommand(jc, &why)) {
         res.error = "command rejected: " + why;
@@ -174,6 +215,7 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
       }
       sim.step();
       const hexapod_sim::SimState& st2 = sim.state();
+      measured = sensors.measure(st2);
       for (int i = 0; i < robot.numLegs(); ++i) {
         contact[i] = st2.feet[i].in_contact;
         slip[i] = st2.feet[i].slip_speed;
@@ -218,6 +260,14 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   res.qp_failures = ctrl.qpFailures();
   res.steps = ctrl.currentStep();
   res.final_x = sim.state().base_position.x();
+  if (have_err0) {
+    res.est_pos_drift = (err.position - err0.position).head<2>().norm();
+    res.est_pos_drift_pct = res.distance > 1e-3 ? 100.0 * res.est_pos_drift / res.distance : 0.0;
+    res.est_yaw_drift = std::abs(std::remainder(err.yaw - err0.yaw, 2 * M_PI));
+    res.est_rp_rms = std::sqrt(rp_sq / (2.0 * static_cast<double>(err_n)));
+    res.est_vel_rms = std::sqrt(vel_sq / static_cast<double>(err_n));
+    res.est_z_err = std::abs(err.position.z());
+  }
   if (!tick_us.empty()) {
     res.tick_us_median = hexapod_description::percentile(tick_us, 0.5);
     res.tick_us_p99 = hexapod_description::percentile(tick_us, 0.99);

@@ -1,5 +1,5 @@
 // rostest: TripodControllerNodelet + bullet_sim in lockstep. Ground truth from /ground_truth/odom and
-// /foot_contacts (slips counted with hexapod_sim::WalkMetrics, the rules the experiment uses).
+// /ground_truth/foot_contacts (slips counted with hexapod_sim::WalkMetrics, the rules the experiment uses).
 #include <hexapod_msgs/GaitState.h>
 #include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/JointCommand.h>
@@ -232,7 +232,7 @@ TEST(ControlSim, EveryTickAnsweredInLockstep) {
   // The answers form one gap-free run of ticks: in lockstep the simulator advances only on the answer of its
   // current tick, so a skipped tick would show as a gap (and a 1 s lockstep timeout in the simulator). The
   // first 200 ticks are excluded: the controller's topics connect one by one. (Compared with the command
-  // stream only: under load this test's own subscriber may drop some /foot_contacts messages.)
+  // stream only: under load this test's own subscriber may drop some /ground_truth/foot_contacts messages.)
   const uint64_t first = *mon->answered_ticks.begin() + 200, last = *mon->answered_ticks.rbegin();
   size_t missing = 0;
   std::string which;
@@ -254,7 +254,7 @@ int main(int argc, char** argv) {
   ros::Publisher p = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 10);
   cmd_pub = &p;
   auto s1 = nh.subscribe("/ground_truth/odom", 100, &Monitor::onOdom, &m);
-  auto s2 = nh.subscribe("/foot_contacts", 10000, &Monitor::onContacts, &m, ros::TransportHints().tcpNoDelay());
+  auto s2 = nh.subscribe("/ground_truth/foot_contacts", 10000, &Monitor::onContacts, &m, ros::TransportHints().tcpNoDelay());
   auto s3 = nh.subscribe("/joint_command", 10000, &Monitor::onCommand, &m, ros::TransportHints().tcpNoDelay());
   auto s4 = nh.subscribe("/gait_state", 100, &Monitor::onGait, &m);
   ros::AsyncSpinner spinner(2);

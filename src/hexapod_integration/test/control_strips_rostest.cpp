@@ -1,4 +1,6 @@
-// rostest: blind strips crossing on three seeds through the ROS stack (bullet_sim lockstep + nodelet).
+// rostest: blind strips crossing on three seeds through the ROS stack (bullet_sim lockstep + nodelet), the
+// simulator on its realistic sensor profile and the controller on its own estimate; /odometry (the estimate)
+// must stay within 1 % of the distance walked of /ground_truth/odom.
 #include <hexapod_msgs/LoadTerrain.h>
 
 #include <geometry_msgs/Twist.h>
@@ -11,23 +13,43 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <vector>
 #include <regex>
 #include <sstream>
 
 namespace {
 std::mutex mtx;
 nav_msgs::Odometry odom;
-bool have_odom = false;
+std::map<double, nav_msgs::Odometry> truth_by_stamp;  // the last second of truth, for pairing with estimates
+nav_msgs::Odometry estimate;
+bool have_estimate = false;
 
 void onOdom(const nav_msgs::Odometry::ConstPtr& o) {
   std::lock_guard<std::mutex> l(mtx);
   odom = *o;
-  have_odom = true;
+  const double t = o->header.stamp.toSec();
+  truth_by_stamp[t] = *o;
+  while (!truth_by_stamp.empty() && truth_by_stamp.begin()->first < t - 1.0) truth_by_stamp.erase(truth_by_stamp.begin());
+}
+void onEstimate(const nav_msgs::Odometry::ConstPtr& o) {
+  std::lock_guard<std::mutex> l(mtx);
+  estimate = *o;
+  have_estimate = true;
 }
 nav_msgs::Odometry latest() {
   std::lock_guard<std::mutex> l(mtx);
   return odom;
+}
+/// Horizontal |estimate - truth| at the latest estimate's stamp (the truth of the same stamp); -1 if none.
+double estimateError() {
+  std::lock_guard<std::mutex> l(mtx);
+  if (!have_estimate) return -1.0;
+  const auto it = truth_by_stamp.find(estimate.header.stamp.toSec());
+  if (it == truth_by_stamp.end()) return -1.0;
+  return std::hypot(estimate.pose.pose.position.x - it->second.pose.pose.position.x,
+                    estimate.pose.pose.position.y - it->second.pose.pose.position.y);
 }
 bool waitSim(double t, double wall) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall);
@@ -80,7 +102,16 @@ TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
       cmd.publish(zero);
       ros::WallDuration(0.01).sleep();
     }
-    std::printf("strips seed %d: x = %.3f m, fell = %d\n", seed, x, fell);
+    const double walked = x - start.pose.pose.position.x;
+    double err = -1.0;
+    for (int k = 0; k < 100 && err < 0; ++k) {
+      err = estimateError();
+      if (err < 0) ros::WallDuration(0.01).sleep();
+    }
+    std::printf("strips seed %d: x = %.3f m, fell = %d, estimate error %.4f m over %.3f m\n", seed, x, fell, err,
+                walked);
+    EXPECT_GE(err, 0.0) << "no /odometry paired with /ground_truth/odom";
+    EXPECT_LE(err, 0.01 * walked + 0.005) << "seed " << seed;  // 1 % of the distance (+ the start offset)
     EXPECT_FALSE(fell) << "seed " << seed;
     EXPECT_GE(x, 3.0) << "seed " << seed;
     crossed += !fell && x >= 3.0;
@@ -91,6 +122,10 @@ TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
 
 int main(int argc, char** argv) {
   return hexapod_description::runRostest(argc, argv, "control_strips_rostest", 1, [] {
-    return std::make_shared<ros::Subscriber>(ros::NodeHandle().subscribe("/ground_truth/odom", 100, &onOdom));
+    ros::NodeHandle nh;
+    auto subs = std::make_shared<std::vector<ros::Subscriber>>();
+    subs->push_back(nh.subscribe("/ground_truth/odom", 1000, &onOdom));
+    subs->push_back(nh.subscribe("/odometry", 1000, &onEstimate));
+    return subs;
   });
 }

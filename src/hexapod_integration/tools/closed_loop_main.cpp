@@ -63,13 +63,16 @@ int main(int argc, char** argv) {
       else if (k == "impedance_kp") c.impedance.kp.setConstant(v);
       else if (k == "impedance_kd") c.impedance.kd.setConstant(v);
       else if (k == "mu") c.cbc.mu = v;
-      else if (k == "contact_min_force") c.contact_min_force = v;
+      else if (k == "contact_force_on") c.contact.force_on = v;
+      else if (k == "contact_force_off") c.contact.force_off = v;
       else if (k == "height_time_constant") c.body.height_time_constant = v;
       else {
         std::fprintf(stderr, "unknown --set field %s\n", k.c_str());
         return 2;
       }
     }
+    else if (a == "--profile") s.sensor_profile = next();
+    else if (a == "--sensor-seed") s.sensor_seed = std::strtoull(next(), nullptr, 10);
     else if (a == "--trace") trace = next();
     else if (a == "--description-dir") desc_dir = next();
     else if (a == "--terrain-dir") terrain_dir = next();
@@ -106,7 +109,7 @@ int main(int argc, char** argv) {
   const auto r = run(robot, s, [&](double t, const hexapod_sim::SimState& st, const Controller& c) {
     if (!tr.is_open() || static_cast<long>(std::lround(t * 1000)) % 10) return;
     tr << t << ' ' << st.base_position.transpose() << ' ' << c.bodyTarget().position.transpose() << ' '
-       << static_cast<int>(c.mode());
+       << c.bodyEstimate().position.transpose() << ' ' << static_cast<int>(c.mode());
     for (const auto& l : c.legs()) tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z();
     tr << '\n';
   });
@@ -114,11 +117,14 @@ int main(int argc, char** argv) {
               "lateral_speed=%.4f yaw_change_deg=%.2f yaw_total_deg=%.2f heading_drift_deg=%.2f stand_height_err=%.4f "
               "stand_roll_pitch_deg=%.3f slips=%d touchdowns=%d edge_touchdowns=%d roll_var=%.2e pitch_var=%.2e "
               "qp_failures=%u steps=%u final_x=%.3f tick_us_median=%.2f tick_us_p99=%.2f self_collisions=%d "
-              "min_leg_clearance=%.4f\n",
+              "min_leg_clearance=%.4f profile=%s est_pos_drift=%.4f est_pos_drift_pct=%.2f est_yaw_drift_deg=%.3f "
+              "est_rp_rms_deg=%.3f est_vel_rms=%.4f est_z_err=%.4f\n",
               scenario.c_str(), s.seed, r.fell, r.error.c_str(), r.sim_time, r.rtf, r.distance_x, r.distance,
               r.mean_speed, r.lateral_speed, r.yaw_change * 180 / M_PI, r.yaw_change_total * 180 / M_PI, r.heading_drift * 180 / M_PI,
               r.height_err_max, r.roll_pitch_max * 180 / M_PI, r.walk.slips, r.walk.touchdowns,
               r.walk.edge_touchdowns, r.walk.roll_variance, r.walk.pitch_variance, r.qp_failures, r.steps, r.final_x,
-              r.tick_us_median, r.tick_us_p99, r.self_collision_samples, r.min_leg_clearance);
+              r.tick_us_median, r.tick_us_p99, r.self_collision_samples, r.min_leg_clearance, s.sensor_profile.c_str(),
+              r.est_pos_drift, r.est_pos_drift_pct, r.est_yaw_drift * 180 / M_PI, r.est_rp_rms * 180 / M_PI,
+              r.est_vel_rms, r.est_z_err);
   return r.fell || !r.error.empty() ? 1 : 0;
 }

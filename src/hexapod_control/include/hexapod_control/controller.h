@@ -1,11 +1,14 @@
 // The tripod-trot controller of paper Section 5, composed from the pieces in this package:
-// gait scheduler -> foothold preplanning (Eq. 3) -> swing trajectories (Eq. 13-15) and body trajectory
-// (Eq. 12) -> CBC (Eq. 16-21) -> joint commands (Eq. 22-23). ROS-free; the nodelet and the closed-loop
-// harness both drive it through update().
+// contact detection from joint torques -> state estimation (EKF, IMU + leg kinematics) -> gait scheduler ->
+// foothold preplanning (Eq. 3) -> swing trajectories (Eq. 13-15) and body trajectory (Eq. 12) -> CBC
+// (Eq. 16-21) -> joint commands (Eq. 22-23). It sees only what the robot measures (SensorData). ROS-free;
+// the nodelet and the closed-loop harness both drive it through update(). Plans and elevation maps are
+// gated here (step, deadline, age), and the velocity command is clamped here.
 #pragma once
 
 #include "hexapod_control/balance_controller.h"
 #include "hexapod_control/body_trajectory.h"
+#include "hexapod_control/contact_detector.h"
 #include "hexapod_control/foothold_preplanner.h"
 #include "hexapod_control/gait_scheduler.h"
 #include "hexapod_control/joint_command.h"
@@ -14,6 +17,7 @@
 #include "hexapod_control/swing_trajectory.h"
 #include "hexapod_control/types.h"
 
+#include <hexapod_description/grid.h>
 #include <hexapod_description/robot_description.h>
 
 #include <functional>
@@ -46,17 +50,15 @@ class Controller {
     JointCommandMapper::Config joints;
     double nominal_reach = 0.24;        ///< foot from the hip yaw axis along the mounting direction [m]
     double stand_up_duration = 2.0;     ///< [s]
-    double contact_min_normal_z = 0.5;  ///< contacts on steeper faces are not touchdowns
-    double contact_min_force = 1.0;     ///< [N] threshold only (first-contact impulses are huge)
-    double contact_debounce = 0.02;     ///< contact losses shorter than this are ignored [s]
+    ContactDetector::Config contact;
+    StateEstimator::Config estimator;
     double early_touchdown_phase = 0.5; ///< a swing foot touching down after this phase lands early
     double dls_lambda = 0.02;           ///< damped least squares [m]
     double max_vx = 0.3, max_vy = 0.2, max_yaw_rate = 1.0;  ///< command limits [m/s], [rad/s]
     double stop_delay = 0.2;            ///< zero command this long -> stop walking [s]
     bool fit_stance_plane_tilt = false; ///< Eq. 3 heights: tilted LSQ plane (true) or level mean (false)
-    /// A body jump beyond this in one tick (the simulator's reset / load_terrain teleports the robot) or time
-    /// running backwards restarts the controller with a stand-up [m].
-    double teleport_distance = 0.15;
+    double plan_deadline = 0.15;        ///< [s] after the lift-off: later plans are ignored (blind step)
+    double elevation_map_timeout = 1.0; ///< [s] an elevation map older than this gives no heights
     void validate() const;
   };
 
@@ -75,46 +77,61 @@ class Controller {
     SwingTrajectory trajectory;
   };
 
-  Controller(const hexapod_description::RobotDescription& robot, const Config& config,
-             std::unique_ptr<StateEstimator> estimator = nullptr);
+  /// What applyPlan() did with a plan.
+  enum class PlanVerdict { kApplied, kWrongStep, kLate, kRejected };
 
-  /// One control tick at time t [s]: returns the joint command for every joint (leg order).
-  JointCommandData update(const RobotState& measured, const VelocityCommand& cmd, double t);
+  Controller(const hexapod_description::RobotDescription& robot, const Config& config);
+
+  /// One control tick at s.stamp [s]: returns the joint command for every joint (leg order). Until the state
+  /// estimator is ready the joints hold where they were at the first tick; then the robot stands up. A new
+  /// s.epoch (the simulator teleported the robot) or time running backwards restarts both.
+  JointCommandData update(const SensorData& s, const VelocityCommand& cmd);
 
   /// Enter / leave the safe damping stance (stale inputs, faults). Leaving restarts with a stand-up.
   void setDamping(bool on);
-  /// A plan for the swing of `step_id`: targets for `legs` (world). Rejected (false) when the step is no
-  /// longer swinging. Planned targets stay fixed for the swing; Eq. 12 shifts the body by their mean offset.
-  bool applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds);
+  /// A plan for the swing of `step_id`: targets for `legs` (odom). Applied only for the current step, within
+  /// plan_deadline of its lift-off (controller time) and while its legs swing; the verdict is counted.
+  /// Planned targets stay fixed for the swing; Eq. 12 shifts the body by their mean offset.
+  PlanVerdict applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds);
   void setFootholdRequestCallback(std::function<void(const FootholdRequestData&)> cb) { request_cb_ = std::move(cb); }
-  /// Terrain heights for Eq. 3 (e.g. the elevation map); empty = stance plane.
+  /// Terrain heights for Eq. 3 from an elevation map stamped `stamp` [s] (controller time); unused once it is
+  /// older than elevation_map_timeout.
+  void setElevationMap(std::shared_ptr<const hexapod_description::TerrainGrid> map, double stamp);
+  /// Terrain heights for Eq. 3 from a function (tests: the true terrain); used when no map is set.
   void setHeightFunction(HeightFunction h) { height_ = std::move(h); }
 
   Mode mode() const { return mode_; }
   const std::vector<LegInfo>& legs() const { return legs_; }
   const BodyState& bodyTarget() const { return body_target_; }
-  const BodyState& bodyEstimate() const { return estimator_->estimate(); }
+  const BodyState& bodyEstimate() const { return estimator_.estimate(); }
+  const StateEstimator& estimator() const { return estimator_; }
+  const ContactDetector& contacts() const { return contacts_; }
   const GaitScheduler& gait() const { return gait_; }
   unsigned currentStep() const { return step_id_; }
   int swingGroup() const { return swing_group_; }
   unsigned qpFailures() const { return cbc_.failures(); }
   unsigned plannedSteps() const { return planned_steps_; }
   unsigned blindSteps() const { return blind_steps_; }
-  /// Number of restarts after a teleport or a time jump.
+  /// Number of restarts after a teleport (new epoch) or a time jump.
   unsigned restarts() const { return restarts_; }
+  unsigned plansLate() const { return plans_late_; }
+  unsigned plansWrongStep() const { return plans_wrong_step_; }
+  /// Updates whose velocity command was clamped (or zeroed as non-finite).
+  uint64_t commandsClamped() const { return commands_clamped_; }
   const Config& config() const { return config_; }
   const LegKinematics& kinematics(int leg) const { return kin_[leg]; }
   /// Nominal foot position of a leg in the body frame (Eq. 3's {B}p_hip interpretation) [m].
   Eigen::Vector3d nominalFoot(int leg) const;
-  /// A measured state of the robot standing still in the nominal stance at the configured body height,
-  /// level at the odom origin, every foot in contact with `normal_force` [N] (tests, benchmarks, start-up).
-  RobotState nominalStandingState(double normal_force = 40.0) const;
+  /// What the sensors of a robot standing still in the nominal stance read: nominal joint angles, joint torques
+  /// carrying `normal_force` [N] per foot, the IMU at rest and level (tests, benchmarks).
+  SensorData nominalStandingSensors(double normal_force = 40.0) const;
   /// Velocity command after clamping (the last update's).
   const VelocityCommand& clampedCommand() const { return cmd_; }
 
  private:
-  void updateContacts(const RobotState& m, double dt);
-  void startStandUp(const RobotState& m);
+  void restart();
+  double heightAt(double x, double y) const;
+  void startStandUp();
   void startStanding();
   void onLiftOff(const std::vector<int>& legs, double t);
   Eigen::Vector3d stancePlane() const;
@@ -124,7 +141,8 @@ class Controller {
   hexapod_description::RobotDescription robot_;
   Config config_;
   std::vector<LegKinematics> kin_;
-  std::unique_ptr<StateEstimator> estimator_;
+  ContactDetector contacts_;
+  StateEstimator estimator_;
   GaitScheduler gait_;
   FootholdPreplanner preplanner_;
   SwingImpedance impedance_;
@@ -136,6 +154,12 @@ class Controller {
   bool damping_ = false;
   double t_prev_ = 0.0, t_mode_ = 0.0, zero_cmd_time_ = 0.0;
   bool have_t_ = false;
+  uint32_t epoch_ = 0;
+  Eigen::VectorXd q_hold_;              // joint angles held while the estimator initialises
+  Eigen::VectorXd q_last_;              // last finite joint angles (a non-finite reading keeps these)
+  std::vector<bool> stance_;            // scratch: legs the estimator takes as fixed on the ground
+  std::shared_ptr<const hexapod_description::TerrainGrid> map_;
+  double map_stamp_ = -1e9, lift_off_time_ = -1e9;
   std::vector<LegInfo> legs_;
   std::vector<double> contact_lost_time_;
   std::vector<double> swing_start_time_;
@@ -143,7 +167,8 @@ class Controller {
   BodyState body_target_;
   VelocityCommand cmd_;
   unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0, restarts_ = 0;
-  Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
+  unsigned plans_late_ = 0, plans_wrong_step_ = 0;
+  uint64_t commands_clamped_ = 0;
   int swing_group_ = -1;
   std::vector<int> swing_legs_;
   std::function<void(const FootholdRequestData&)> request_cb_;

@@ -12,19 +12,8 @@
 
 namespace hexapod_control {
 
-/// Contact of one foot as the simulator (or a contact estimator) reports it.
-using hexapod_description::FootContactState;
-
-/// Measured robot state, everything in the world (odom) frame unless noted.
-struct RobotState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();              ///< base_link origin [m]
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< base_link -> world
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();       ///< world [m/s]
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();      ///< world [rad/s]
-  Eigen::VectorXd q;                                               ///< joint angles, leg order [rad]
-  Eigen::VectorXd qd;                                              ///< joint velocities [rad/s]
-  std::vector<FootContactState> contacts;                          ///< per leg (may be empty)
-};
+/// What the robot's sensors report for one tick (encoders, joint torques, IMU).
+using hexapod_description::SensorData;
 
 /// Velocity command in the body's heading frame (REP-103: x forward, y left).
 struct VelocityCommand {

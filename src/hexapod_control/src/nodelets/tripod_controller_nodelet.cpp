@@ -1,17 +1,17 @@
-// hexapod_control/TripodControllerNodelet: the ROS face of hexapod_control::Controller.
-//
-// Lockstep with the simulator: a control tick runs when /low_state (joints, IMU and foot contacts of one tick
-// in one message) has arrived, plus /ground_truth/odom of the same stamp on the ticks it is published (every
-// node/odom_period_ticks). The answer is one /joint_command whose `tick` is /low_state.tick. Between odometry
-// messages the body position is extrapolated with the odometry's velocity; attitude and rate come from the IMU.
-// With node/input = sensor_topics the tick's state is assembled from /joint_states, /imu/data and
-// /foot_contacts of one stamp instead (a driver that publishes only the standard topics).
+// hexapod_control/TripodControllerNodelet: the ROS face of hexapod_control::Controller. It only wires messages:
+// one /low_state (encoders, joint torques and IMU of one tick) in, one /joint_command (same tick) out. The
+// controller core estimates the state (EKF, IMU + leg kinematics) and publishes nothing itself; this layer
+// publishes its estimate as TF odom -> base_link and /odometry (REP-105), and reports on /diagnostics.
+// With node/input = sensor_topics the tick's state is assembled from /joint_states and /imu/data of one stamp
+// instead (a driver that publishes only the standard topics).
 #include <hexapod_description/ros/nodelet_init.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <tf2_ros/transform_broadcaster.h>
 #include "hexapod_control/controller.h"
 #include "hexapod_control/ros/params.h"
 
 #include <hexapod_msgs/GaitState.h>
-#include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/JointCommand.h>
 #include <hexapod_msgs/LowState.h>
 #include <hexapod_description/grid.h>
@@ -49,11 +49,6 @@ Eigen::Vector3d toEigen(const Msg& m) {  // geometry_msgs Point or Vector3
   tf2::fromMsg(m, v);
   return v;
 }
-Eigen::Quaterniond toEigen(const geometry_msgs::Quaternion& m) {
-  Eigen::Quaterniond q;
-  tf2::fromMsg(m, q);
-  return q;
-}
 geometry_msgs::Vector3 toVector3(const Eigen::Vector3d& v) {
   geometry_msgs::Vector3 m;
   return tf2::toMsg(v, m);
@@ -87,15 +82,17 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     params_ = ros_layer::loadNodeParams(pnh, robot_.numLegs());  // throws naming the parameter
     controller_ = std::make_unique<Controller>(robot_, params_.controller);
     controller_->setFootholdRequestCallback([this](const FootholdRequestData& r) { publishRequest(r); });
-    if (params_.use_elevation_map)
-      controller_->setHeightFunction([this](double x, double y) { return mapHeight(x, y); });
     joint_names_ = robot_.jointNames();
-    for (int i = 0; i < robot_.numLegs(); ++i) foot_index_[robot_.legs[i].foot_link] = i;
 
     cmd_pub_ = nh.advertise<hexapod_msgs::JointCommand>("/joint_command", 1000);  // slow listeners must not lose ticks
     gait_pub_ = nh.advertise<hexapod_msgs::GaitState>("/gait_state", 10);
     request_pub_ = nh.advertise<hexapod_msgs::FootholdRequest>("/foothold_request", 10);
     marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("/odometry", 50);
+    diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    diagnostics_->setHardwareID("none");
+    diagnostics_->add("state estimator", this, &TripodControllerNodelet::diagnoseEstimator);
+    diagnostics_->add("controller", this, &TripodControllerNodelet::diagnoseController);
     const auto hints = ros::TransportHints().tcpNoDelay();
     // The tick's inputs go to a queue of their own, served by a thread of their own: a message wakes that
     // thread directly instead of passing through the nodelet manager's dispatcher and worker pool.
@@ -106,9 +103,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     } else {
       js_sub_ = subscribeSensor("/joint_states", js_, tick_nh, hints);
       imu_sub_ = subscribeSensor("/imu/data", imu_, tick_nh, hints);
-      fc_sub_ = subscribeSensor("/foot_contacts", fc_, tick_nh, hints);
     }
-    odom_sub_ = tick_nh.subscribe("/ground_truth/odom", 10, &TripodControllerNodelet::onOdom, this, hints);
     tick_thread_ = std::thread([this] {
       while (!stop_ && ros::ok()) tick_queue_.callAvailable(ros::WallDuration(0.05));
     });
@@ -116,11 +111,14 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     plan_sub_ = nh.subscribe("/foothold_plan", 10, &TripodControllerNodelet::onPlan, this);
     if (params_.use_elevation_map)
       map_sub_ = nh.subscribe("/elevation_map", 1, &TripodControllerNodelet::onMap, this);
-    watchdog_ = nh.createWallTimer(ros::WallDuration(0.005), &TripodControllerNodelet::onWatchdog, this);
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      diagnostics_->force_update();
+    });
     NODELET_INFO("TripodControllerNodelet: %d legs, T_sw %.2f s, h_z %.2f m, CBC solver %s, plan deadline %.2f s, "
-                 "input %s", robot_.numLegs(), params_.controller.gait.swing_duration,
-                 params_.controller.swing.step_height, params_.controller.cbc.solver.c_str(), params_.plan_deadline,
-                 params_.input.c_str());
+                 "input %s, odometry at %.0f Hz", robot_.numLegs(), params_.controller.gait.swing_duration,
+                 params_.controller.swing.step_height, params_.controller.cbc.solver.c_str(),
+                 params_.controller.plan_deadline, params_.input.c_str(), params_.odometry_rate);
   }
 
   // ---- inputs --------------------------------------------------------------------------------------
@@ -128,7 +126,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     takeLowState(m);
   }
-  // node/input = sensor_topics: the three standard topics of one stamp make the tick's LowState.
+  // node/input = sensor_topics: the two standard topics of one stamp make the tick's LowState.
   template <typename M>
   ros::Subscriber subscribeSensor(const std::string& topic, boost::shared_ptr<const M>& slot, ros::NodeHandle& nh,
                                   const ros::TransportHints& hints) {
@@ -142,15 +140,14 @@ class TripodControllerNodelet : public nodelet::Nodelet {
         ros::VoidConstPtr(), hints);
   }
   void assembleLowState() {
-    if (!js_ || !imu_ || !fc_) return;
-    const ros::Time stamp = fc_->header.stamp;  // the tick counter comes with the contacts
-    if (js_->header.stamp != stamp || imu_->header.stamp != stamp || (low_ && low_->tick == fc_->tick)) return;
+    if (!js_ || !imu_) return;
+    const ros::Time stamp = js_->header.stamp;
+    if (imu_->header.stamp != stamp || (low_ && low_->header.stamp >= stamp)) return;
     const auto low = boost::make_shared<hexapod_msgs::LowState>();
-    low->header = fc_->header;
-    low->tick = fc_->tick;
+    low->header = js_->header;
+    low->tick = low_ ? low_->tick + 1 : 0;  // the standard topics carry no tick counter: count the samples
     low->joints = *js_;
     low->imu = *imu_;
-    low->contacts = fc_->contacts;
     takeLowState(low);
   }
   void takeLowState(const hexapod_msgs::LowState::ConstPtr& m) {  // under mutex_
@@ -160,14 +157,11 @@ class TripodControllerNodelet : public nodelet::Nodelet {
         for (size_t j = 0; j < m->joints.name.size(); ++j)
           if (m->joints.name[j] == joint_names_[k]) index_[k] = static_cast<int>(j);
     }
+    if (have_tick_ && m->tick <= last_tick_ && m->epoch == low_->epoch) return;  // old or repeated
     low_ = m;
-    last_low_wall_ = ros::WallTime::now();
-    tryTick();
-  }
-  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    odom_ = m;
-    tryTick();
+    have_tick_ = true;
+    last_tick_ = m->tick;
+    runTick();
   }
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -185,10 +179,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (std::abs(c.vx) > cc.max_vx || std::abs(c.vy) > cc.max_vy || std::abs(c.yaw_rate) > cc.max_yaw_rate)
       NODELET_WARN_THROTTLE(1.0, "TripodControllerNodelet: /cmd_vel (%.3f, %.3f, %.3f) clamped to the limits "
                             "(%.2f, %.2f, %.2f)", c.vx, c.vy, c.yaw_rate, cc.max_vx, cc.max_vy, cc.max_yaw_rate);
-    c.vx = std::clamp(c.vx, -cc.max_vx, cc.max_vx);
-    c.vy = std::clamp(c.vy, -cc.max_vy, cc.max_vy);
-    c.yaw_rate = std::clamp(c.yaw_rate, -cc.max_yaw_rate, cc.max_yaw_rate);
-    cmd_ = c;
+    cmd_ = c;  // the controller clamps it (and counts)
   }
   void onPlan(const hexapod_msgs::FootholdPlan::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -197,131 +188,89 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       ++plans_ignored_;
       return;  // the planner fell back to the preplanned footholds: keep Eq. 3 live
     }
-    const double age = now_ - request_stamp_;
-    if (m->step_id != request_step_ || age > params_.plan_deadline) {
-      ++plans_late_;
-      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: plan for step %u ignored (current step %u, %.3f s after "
-                            "lift-off, deadline %.3f s); %u late so far", m->step_id, request_step_, age,
-                            params_.plan_deadline, plans_late_);
-      return;
-    }
     std::vector<int> legs(m->legs.begin(), m->legs.end());
     std::vector<Eigen::Vector3d> f;
     for (const auto& p : m->footholds) f.push_back(toEigen(p));
-    if (!controller_->applyPlan(m->step_id, legs, f)) ++plans_late_;
+    const auto verdict = controller_->applyPlan(m->step_id, legs, f);
+    if (verdict == Controller::PlanVerdict::kLate || verdict == Controller::PlanVerdict::kWrongStep)
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: plan for step %u ignored (current step %u, %s; deadline "
+                            "%.3f s); %u late, %u for another step so far", m->step_id, controller_->currentStep(),
+                            verdict == Controller::PlanVerdict::kLate ? "past its deadline" : "not the current step",
+                            params_.controller.plan_deadline, controller_->plansLate(), controller_->plansWrongStep());
   }
   void onMap(const hexapod_msgs::ElevationMap::ConstPtr& m) {
-    hexapod_description::TerrainGrid grid;
+    auto grid = std::make_shared<hexapod_description::TerrainGrid>();
     std::string why;
-    if (!hexapod_description::fromMessage(*m, grid, &why)) {
+    if (!hexapod_description::fromMessage(*m, *grid, &why)) {
       NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: rejected /elevation_map: %s", why.c_str());
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    map_ = std::move(grid);
-    map_stamp_ = m->header.stamp.toSec();
-    have_map_ = true;
-  }
-  /// Eq. 3 heights: the planner's lookup (bilinear, NaN unknown) on the latest map; NaN when it is too old.
-  double mapHeight(double x, double y) const {  // called under mutex_ (from update())
-    if (!have_map_ || now_ - map_stamp_ > params_.elevation_map_timeout) return std::numeric_limits<double>::quiet_NaN();
-    return map_.heightAt(Eigen::Vector2d(x, y));
+    controller_->setElevationMap(std::move(grid), m->header.stamp.toSec());
   }
 
-  // ---- the lockstep tick ---------------------------------------------------------------------------
-  /// Runs the tick of the newest /low_state once the odometry of its stamp is in (on odometry ticks). A missing
-  /// odometry message must not stall the lockstep: after node/sync_wait (wall) the tick runs without it, and the
-  /// stale check decides (damping stance when the estimate is too old).
-  void tryTick(bool force = false) {
-    if (!low_) return;
-    const ros::Time stamp = low_->header.stamp;
-    const uint64_t tick = low_->tick;
-    if (have_tick_ && tick <= last_tick_) return;
-    const bool missing = params_.odom_period_ticks > 0 &&
-                         tick % static_cast<uint64_t>(params_.odom_period_ticks) == 0 &&
-                         (!odom_ || odom_->header.stamp != stamp);
-    if (missing && !force) {
-      if (!pending_) {
-        pending_ = true;
-        pending_since_ = ros::WallTime::now();
-      }
-      return;
-    }
-    pending_ = false;
-    have_tick_ = true;
-    last_tick_ = tick;
-    now_ = stamp.toSec();
-    runTick(stamp, tick);
-  }
-
-  void runTick(const ros::Time& stamp, uint64_t tick) {
+  // ---- the tick ------------------------------------------------------------------------------------
+  /// LowState -> SensorData. A joint the message lacks, or a non-finite reading, is passed on as NaN: the core
+  /// keeps that joint's last value and the estimator gates it. A non-finite IMU sample is dropped and counted.
+  SensorData toSensorData(const hexapod_msgs::LowState& low) {
     const int nj = static_cast<int>(joint_names_.size());
-    const sensor_msgs::JointState& js = low_->joints;
-    RobotState s;
-    s.q.setZero(nj);
-    s.qd.setZero(nj);
+    const sensor_msgs::JointState& js = low.joints;
+    SensorData s;
+    s.tick = low.tick;
+    s.stamp = low.header.stamp.toSec();
+    s.epoch = low.epoch;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    s.q.setConstant(nj, nan);
+    s.qd.setConstant(nj, nan);
+    s.tau.setConstant(nj, nan);
     for (int k = 0; k < nj; ++k) {
       const int j = index_[k];
-      if (j < 0 || j >= static_cast<int>(js.position.size())) {
-        NODELET_ERROR_THROTTLE(2.0, "TripodControllerNodelet: /low_state lacks joint %s", joint_names_[k].c_str());
-        return;
-      }
-      s.q[k] = js.position[j];
-      s.qd[k] = j < static_cast<int>(js.velocity.size()) ? js.velocity[j] : 0.0;
+      if (j < 0) continue;
+      const size_t u = static_cast<size_t>(j);
+      if (u < js.position.size()) s.q[k] = js.position[u];
+      if (u < js.velocity.size()) s.qd[k] = js.velocity[u];
+      if (u < js.effort.size()) s.tau[k] = js.effort[u];
     }
-    s.contacts.resize(robot_.numLegs());
-    for (const auto& c : low_->contacts) {
-      const auto it = foot_index_.find(c.foot);
-      if (it == foot_index_.end()) continue;
-      auto& d = s.contacts[it->second];
-      d.in_contact = c.in_contact;
-      d.normal_force = c.normal_force;
-      d.point = toEigen(c.point);
-      d.normal = toEigen(c.normal);
-      d.slip_speed = c.slip_speed;
+    s.gyro = toEigen(low.imu.angular_velocity);
+    s.accel = toEigen(low.imu.linear_acceleration);
+    const bool finite = s.gyro.allFinite() && s.accel.allFinite();
+    // A sample not newer than the last one used is stale (a driver repeating its last IMU sample): missing.
+    const bool fresh = low.imu.header.stamp > last_imu_stamp_;
+    s.imu_valid = finite && fresh;
+    if (s.imu_valid) last_imu_stamp_ = low.imu.header.stamp;
+    if (!finite) {
+      ++imu_rejected_;
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: non-finite IMU sample dropped (%lu so far)",
+                            static_cast<unsigned long>(imu_rejected_));
     }
-    const bool stale = !odom_ || now_ - odom_->header.stamp.toSec() > params_.stale_timeout;
+    if (!s.q.allFinite())
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: /low_state tick %lu lacks joints or has non-finite "
+                            "angles; the last values are kept", static_cast<unsigned long>(low.tick));
+    return s;
+  }
+
+  void runTick() {  // under mutex_
+    const int nj = static_cast<int>(joint_names_.size());
+    const ros::Time stamp = low_->header.stamp;
+    const SensorData s = toSensorData(*low_);
+    now_ = s.stamp;
+    const JointCommandData out = controller_->update(s, cmd_);
     // Published as a shared pointer: a simulator in this nodelet manager takes it without copy or serialisation.
     const auto cmd_ptr = boost::make_shared<hexapod_msgs::JointCommand>();
     hexapod_msgs::JointCommand& cmd = *cmd_ptr;
     cmd.header.stamp = stamp;
-    cmd.tick = tick;
+    cmd.tick = low_->tick;
     cmd.name = joint_names_;
-    if (!odom_ && !initialised_) {
-      // Nothing to estimate the body with yet: hold the joints where they are.
-      const auto& j = params_.controller.joints;
-      cmd.position.assign(s.q.data(), s.q.data() + nj);
-      cmd.velocity.assign(nj, 0.0);
-      cmd.effort.assign(nj, 0.0);
-      cmd.kp.assign(nj, j.stand_up_kp);
-      cmd.kd.assign(nj, j.stand_up_kd);
-      cmd_pub_.publish(cmd_ptr);
-      return;
-    }
-    if (stale && initialised_)
-      NODELET_ERROR_THROTTLE(1.0, "TripodControllerNodelet: odometry older than %.3f s (sim time): damping stance",
-                             params_.stale_timeout);
-    controller_->setDamping(stale || low_stale_);
-    if (odom_) {
-      const Eigen::Quaterniond q_odom = toEigen(odom_->pose.pose.orientation).normalized();
-      const Eigen::Vector3d v_world = q_odom * toEigen(odom_->twist.twist.linear);
-      s.position = toEigen(odom_->pose.pose.position) + v_world * (now_ - odom_->header.stamp.toSec());
-      s.linear_velocity = v_world;
-      s.orientation = q_odom;
-      s.angular_velocity = q_odom * toEigen(odom_->twist.twist.angular);
-    }
-    // the IMU of this very tick: attitude and body rate (base_link) rotated into the world
-    const sensor_msgs::Imu& imu = low_->imu;
-    s.orientation = toEigen(imu.orientation).normalized();
-    s.angular_velocity = s.orientation * toEigen(imu.angular_velocity);
-    initialised_ = true;
-    const JointCommandData out = controller_->update(s, cmd_, now_);
     cmd.position.assign(out.position.data(), out.position.data() + nj);
     cmd.velocity.assign(out.velocity.data(), out.velocity.data() + nj);
     cmd.effort.assign(out.effort.data(), out.effort.data() + nj);
     cmd.kp.assign(out.kp.data(), out.kp.data() + nj);
     cmd.kd.assign(out.kd.data(), out.kd.data() + nj);
     cmd_pub_.publish(cmd_ptr);
+    if (controller_->estimator().ready() && params_.odometry_rate > 0 && now_ + 1e-9 >= next_odometry_) {
+      next_odometry_ = now_ + 1.0 / params_.odometry_rate;
+      publishOdometry(stamp);
+    }
     if (params_.gait_state_rate > 0 && now_ + 1e-9 >= next_gait_state_) {
       next_gait_state_ = now_ + 1.0 / params_.gait_state_rate;
       publishGaitState(stamp);
@@ -332,39 +281,77 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     }
   }
 
-  void onWatchdog(const ros::WallTimerEvent&) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!low_) return;
-    if (pending_ && (ros::WallTime::now() - pending_since_).toSec() > params_.sync_wait) {
-      ++forced_ticks_;
-      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: odometry of tick %lu missing after %.3f s: running it "
-                            "without (%lu so far)", static_cast<unsigned long>(low_->tick), params_.sync_wait,
-                            static_cast<unsigned long>(forced_ticks_));
-      tryTick(true);
+  /// The estimate as TF odom -> base_link and nav_msgs/Odometry (pose covariance in odom axes, twist and its
+  /// covariance in base_link, as REP-105 / nav_msgs define them).
+  void publishOdometry(const ros::Time& stamp) {
+    const StateEstimator& est = controller_->estimator();
+    const BodyState& e = est.estimate();
+    const Eigen::Quaterniond q(e.rotation);
+    geometry_msgs::TransformStamped tf;
+    tf.header.stamp = stamp;
+    tf.header.frame_id = params_.odom_frame;
+    tf.child_frame_id = params_.base_frame;
+    tf.transform.translation = toVector3(e.position);
+    tf.transform.rotation = tf2::toMsg(q);
+    tf_broadcaster_.sendTransform(tf);
+    nav_msgs::Odometry o;
+    o.header = tf.header;
+    o.child_frame_id = params_.base_frame;
+    o.pose.pose.position = tf2::toMsg(e.position);
+    o.pose.pose.orientation = tf.transform.rotation;
+    const Eigen::Matrix3d Rt = e.rotation.transpose();
+    o.twist.twist.linear = toVector3(Rt * e.velocity);
+    o.twist.twist.angular = toVector3(Rt * e.angular_velocity);
+    const Eigen::Matrix<double, 9, 9> P = est.poseVelocityCovariance();
+    Eigen::Matrix<double, 6, 6> pose = P.topLeftCorner<6, 6>();
+    Eigen::Matrix<double, 6, 6> twist = Eigen::Matrix<double, 6, 6>::Zero();
+    twist.topLeftCorner<3, 3>() = Rt * P.bottomRightCorner<3, 3>() * Rt.transpose();
+    const double gyro_var = std::pow(params_.controller.estimator.gyro_noise_density, 2) * params_.odometry_rate;
+    twist.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() * gyro_var;  // rate: white gyro noise at this rate
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) {
+        o.pose.covariance[6 * r + c] = pose(r, c);
+        o.twist.covariance[6 * r + c] = twist(r, c);
+      }
+    odom_pub_.publish(o);
+  }
+
+  void diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& d) {  // under mutex_ (force_update)
+    const StateEstimator& est = controller_->estimator();
+    using S = StateEstimator::Status;
+    const auto& c = est.counters();
+    switch (est.status()) {
+      case S::kInitialising: d.summary(diagnostic_msgs::DiagnosticStatus::WARN, "initialising (robot must stand still)"); break;
+      case S::kReady: d.summary(diagnostic_msgs::DiagnosticStatus::OK, "ready"); break;
+      case S::kNoImu: d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU: propagating on leg kinematics only"); break;
     }
-    const bool stale = (ros::WallTime::now() - last_low_wall_).toSec() > params_.low_state_timeout;
-    if (stale && !low_stale_) {
-      NODELET_ERROR("TripodControllerNodelet: no /low_state for %.2f s (wall): damping stance",
-                    params_.low_state_timeout);
-      // One damping command so an actuator that runs on keeps only damping.
-      const int nj = static_cast<int>(joint_names_.size());
-      const sensor_msgs::JointState& js = low_->joints;
-      const auto cmd_ptr = boost::make_shared<hexapod_msgs::JointCommand>();
-      hexapod_msgs::JointCommand& cmd = *cmd_ptr;
-      cmd.header.stamp = low_->header.stamp;
-      cmd.tick = last_tick_;
-      cmd.name = joint_names_;
-      cmd.position.assign(nj, 0.0);
-      for (int k = 0; k < nj && index_[k] >= 0 && index_[k] < static_cast<int>(js.position.size()); ++k)
-        cmd.position[k] = js.position[index_[k]];
-      cmd.velocity.assign(nj, 0.0);
-      cmd.effort.assign(nj, 0.0);
-      cmd.kp.assign(nj, 0.0);
-      cmd.kd.assign(nj, params_.controller.joints.damping_kd);
-      cmd_pub_.publish(cmd_ptr);
-    }
-    if (!stale && low_stale_) NODELET_WARN("TripodControllerNodelet: /low_state back: standing up again");
-    low_stale_ = stale;
+    const Eigen::Matrix<double, 9, 9> P = est.poseVelocityCovariance();
+    d.add("position sigma xy [m]", std::sqrt(P(0, 0) + P(1, 1)));
+    d.add("yaw sigma [deg]", std::sqrt(P(5, 5)) * 180.0 / M_PI);
+    d.add("imu age [s]", est.imuAge());
+    d.add("imu samples rejected (non-finite)", imu_rejected_);
+    d.add("imu ticks missing", c.imu_missing);
+    d.add("encoder readings rejected", c.encoder_rejected);
+    d.add("stance-foot updates rejected (slip gate)", c.slips_rejected);
+    const Eigen::Vector3d bg = est.gyroBias() * 180.0 / M_PI;
+    d.addf("gyro bias [deg/s]", "%.4f %.4f %.4f", bg.x(), bg.y(), bg.z());
+  }
+
+  void diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& d) {
+    const char* modes[] = {"idle", "standing up", "standing", "walking", "damping"};
+    const int mode = static_cast<int>(controller_->mode());
+    d.summary(controller_->mode() == Controller::Mode::kDamping ? diagnostic_msgs::DiagnosticStatus::ERROR
+                                                                 : diagnostic_msgs::DiagnosticStatus::OK,
+              modes[mode]);
+    d.add("step", controller_->currentStep());
+    d.add("planned steps", controller_->plannedSteps());
+    d.add("blind steps", controller_->blindSteps());
+    d.add("plans late", controller_->plansLate());
+    d.add("plans for another step", controller_->plansWrongStep());
+    d.add("plans ignored (planner fell back)", plans_ignored_);
+    d.add("velocity commands clamped", controller_->commandsClamped());
+    d.add("CBC QP failures", controller_->qpFailures());
+    d.add("restarts", controller_->restarts());
   }
 
   // ---- outputs -------------------------------------------------------------------------------------
@@ -379,9 +366,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       m.preplanned.push_back(tf2::toMsg(r.preplanned[k]));
     }
     m.max_adjustment = params_.max_adjustment;
-    m.deadline = params_.plan_deadline;
-    request_step_ = r.step_id;
-    request_stamp_ = r.stamp;
+    m.deadline = params_.controller.plan_deadline;
     request_pub_.publish(m);
   }
 
@@ -500,26 +485,20 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<Controller> controller_;
   std::vector<std::string> joint_names_;
   std::vector<int> index_;
-  std::unordered_map<std::string, int> foot_index_;
-  ros::Publisher cmd_pub_, gait_pub_, request_pub_, marker_pub_;
-  ros::Subscriber low_state_sub_, js_sub_, imu_sub_, fc_sub_, odom_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
-  ros::WallTimer watchdog_;
+  ros::Publisher cmd_pub_, gait_pub_, request_pub_, marker_pub_, odom_pub_;
+  ros::Subscriber low_state_sub_, js_sub_, imu_sub_, cmd_vel_sub_, plan_sub_, map_sub_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer diag_timer_;
   hexapod_msgs::LowState::ConstPtr low_;
   sensor_msgs::JointState::ConstPtr js_;  // node/input = sensor_topics
   sensor_msgs::Imu::ConstPtr imu_;
-  hexapod_msgs::FootContactArray::ConstPtr fc_;
-  nav_msgs::Odometry::ConstPtr odom_;
-  hexapod_description::TerrainGrid map_;  // the latest /elevation_map
-  double map_stamp_ = 0.0;
-  bool have_map_ = false;
   VelocityCommand cmd_;
-  ros::WallTime last_low_wall_;
-  bool low_stale_ = false, have_tick_ = false, initialised_ = false, pending_ = false;
-  ros::WallTime pending_since_;
-  uint64_t forced_ticks_ = 0;
-  uint64_t last_tick_ = 0;
-  double now_ = 0.0, next_gait_state_ = 0.0, next_marker_ = 0.0, request_stamp_ = -1e9;
-  unsigned request_step_ = 0, plans_late_ = 0, plans_ignored_ = 0;
+  bool have_tick_ = false;
+  uint64_t last_tick_ = 0, imu_rejected_ = 0;
+  ros::Time last_imu_stamp_;
+  double now_ = 0.0, next_gait_state_ = 0.0, next_marker_ = 0.0, next_odometry_ = 0.0;
+  unsigned plans_ignored_ = 0;
 };
 
 }  // namespace hexapod_control

@@ -7,6 +7,7 @@
 #include <hexapod_control/controller.h>
 
 #include <hexapod_description/robot_description.h>
+#include <hexapod_sim/sensor_model.h>
 #include <hexapod_sim/simulator.h>
 #include <hexapod_sim/walk_metrics.h>
 
@@ -28,6 +29,8 @@ struct Scenario {
   double stop_at_x = 1e9;            ///< end the command early once the body passes this x [m]
   bool blind = true;                 ///< no height function (the planner is off)
   bool use_true_heights = false;     ///< give Eq. 3 the true terrain heights (a perfect elevation map)
+  std::string sensor_profile = "realistic";  ///< hexapod_sim sensor and actuator profile: realistic | ideal
+  uint64_t sensor_seed = 1;          ///< noise and bias draws of the sensor model
   Controller::Config controller;
 };
 
@@ -54,6 +57,13 @@ struct Result {
   unsigned qp_failures = 0;
   unsigned steps = 0;
   double final_x = 0.0;
+  // The state estimator against ground truth over the command window (from the command start to its end):
+  double est_pos_drift = 0.0;        ///< horizontal position error accrued over the walk [m]
+  double est_pos_drift_pct = 0.0;    ///< ... per distance walked [%]
+  double est_yaw_drift = 0.0;        ///< |yaw error accrued over the walk| [rad]
+  double est_rp_rms = 0.0;           ///< RMS of the roll and pitch errors over the walk [rad]
+  double est_vel_rms = 0.0;          ///< RMS of the velocity error norm over the walk [m/s]
+  double est_z_err = 0.0;            ///< |height error| at the end of the walk [m]
   double tick_us_median = 0.0, tick_us_p99 = 0.0;  ///< controller update() wall time
 };
 

@@ -21,17 +21,13 @@ namespace ros_layer {
 struct NodeParams {
   std::string urdf_path, robot_yaml;
   Controller::Config controller;
-  double stale_timeout = 0.1;
-  double low_state_timeout = 0.5;
-  /// "low_state": one hexapod_msgs/LowState per tick; "sensor_topics": /joint_states + /imu/data +
-  /// /foot_contacts of one stamp (a driver that publishes the standard topics at the control rate).
+  /// "low_state": one hexapod_msgs/LowState per tick; "sensor_topics": /joint_states + /imu/data of one
+  /// stamp (a driver that publishes the standard topics at the control rate).
   std::string input = "low_state";
-  int odom_period_ticks = 5;
-  double sync_wait = 0.02;
-  double plan_deadline = 0.15;
   double max_adjustment = 0.0;
   bool use_elevation_map = true;
-  double elevation_map_timeout = 1.0;
+  double odometry_rate = 200.0;  ///< [Hz] sim time: TF odom -> base_link and /odometry
+  std::string odom_frame = "odom", base_frame = "base_link";
   double gait_state_rate = 100.0;
   double marker_rate = 10.0;
 };
@@ -95,9 +91,24 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.joints.torque_limit = num("joints/torque_limit", c.joints.torque_limit, 0.1, 1000.0);
   c.nominal_reach = num("controller/nominal_reach", c.nominal_reach, 0.05, 1.0);
   c.stand_up_duration = num("controller/stand_up_duration", c.stand_up_duration, 0.0, 20.0);
-  c.contact_min_normal_z = num("controller/contact_min_normal_z", c.contact_min_normal_z, 0.0, 1.0);
-  c.contact_min_force = num("controller/contact_min_force", c.contact_min_force, 0.0, 1000.0);
-  c.contact_debounce = num("controller/contact_debounce", c.contact_debounce, 0.0, 1.0);
+  c.contact.force_on = num("contact/force_on", c.contact.force_on, 0.0, 1e4);
+  c.contact.force_off = num("contact/force_off", c.contact.force_off, 0.0, 1e4);
+  c.contact.filter_time_constant = num("contact/filter_time_constant", c.contact.filter_time_constant, 0.0, 1.0);
+  c.contact.debounce = num("contact/debounce", c.contact.debounce, 0.0, 1.0);
+  auto& e = c.estimator;
+  e.gyro_noise_density = num("estimator/gyro_noise_density", e.gyro_noise_density, 1e-7, 1.0);
+  e.accel_noise_density = num("estimator/accel_noise_density", e.accel_noise_density, 1e-6, 10.0);
+  e.gyro_bias_walk = num("estimator/gyro_bias_walk", e.gyro_bias_walk, 0.0, 1.0);
+  e.accel_bias_walk = num("estimator/accel_bias_walk", e.accel_bias_walk, 0.0, 10.0);
+  e.foot_walk = num("estimator/foot_walk", e.foot_walk, 0.0, 1.0);
+  e.encoder_sigma = num("estimator/encoder_sigma", e.encoder_sigma, 0.0, 0.1);
+  e.kinematic_sigma = num("estimator/kinematic_sigma", e.kinematic_sigma, 1e-5, 0.1);
+  e.slip_gate = num("estimator/slip_gate", e.slip_gate, 0.0, 1e6);
+  e.init_duration = num("estimator/init_duration", e.init_duration, 0.01, 60.0);
+  e.init_max_rate = num("estimator/init_max_rate", e.init_max_rate, 1e-4, 10.0);
+  e.imu_timeout = num("estimator/imu_timeout", e.imu_timeout, 1e-3, 10.0);
+  e.initial_gyro_bias_sigma = num("estimator/initial_gyro_bias_sigma", e.initial_gyro_bias_sigma, 1e-6, 1.0);
+  e.initial_accel_bias_sigma = num("estimator/initial_accel_bias_sigma", e.initial_accel_bias_sigma, 1e-6, 10.0);
   c.early_touchdown_phase = num("controller/early_touchdown_phase", c.early_touchdown_phase, 0.0, 1.0);
   c.dls_lambda = num("controller/dls_lambda", c.dls_lambda, 0.0, 1.0);
   c.max_vx = num("controller/max_vx", c.max_vx, 0.0, 2.0);
@@ -106,16 +117,14 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.stop_delay = num("controller/stop_delay", c.stop_delay, 0.0, 5.0);
   c.preplanner.max_step = num("controller/max_step", c.preplanner.max_step, 1e-3, 1.0);
   c.fit_stance_plane_tilt = rp::read(pnh, "controller/fit_stance_plane_tilt", c.fit_stance_plane_tilt);
-  c.teleport_distance = num("controller/teleport_distance", c.teleport_distance, 0.01, 100.0);
-  p.stale_timeout = num("node/stale_timeout", p.stale_timeout, 1e-3, 10.0);
-  p.low_state_timeout = num("node/low_state_timeout", p.low_state_timeout, 1e-3, 60.0);
+  c.plan_deadline = num("node/plan_deadline", c.plan_deadline, 0.0, 10.0);
+  c.elevation_map_timeout = num("node/elevation_map_timeout", c.elevation_map_timeout, 1e-3, 3600.0);
   p.input = rp::readChoice(pnh, "node/input", p.input, {"low_state", "sensor_topics"});
-  p.odom_period_ticks = rp::readInRange(pnh, "node/odom_period_ticks", p.odom_period_ticks, 0, 1000);
-  p.sync_wait = num("node/sync_wait", p.sync_wait, 1e-3, 10.0);
-  p.plan_deadline = num("node/plan_deadline", p.plan_deadline, 0.0, 10.0);
   p.max_adjustment = num("node/max_adjustment", p.max_adjustment, -1.0, 1.0);
   p.use_elevation_map = rp::read(pnh, "node/use_elevation_map", p.use_elevation_map);
-  p.elevation_map_timeout = num("node/elevation_map_timeout", p.elevation_map_timeout, 1e-3, 3600.0);
+  p.odometry_rate = num("node/odometry_rate", p.odometry_rate, 0.0, 10000.0);
+  p.odom_frame = rp::read<std::string>(pnh, "frames/odom", p.odom_frame);
+  p.base_frame = rp::read<std::string>(pnh, "frames/base", p.base_frame);
   p.gait_state_rate = num("node/gait_state_rate", p.gait_state_rate, 0.0, 10000.0);
   p.marker_rate = num("node/marker_rate", p.marker_rate, 0.0, 1000.0);
   c.validate();  // the cross-field rules (e.g. cbc.fz_min < cbc.fz_max)
