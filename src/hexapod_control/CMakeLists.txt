@@ -40,6 +40,7 @@ add_library(${PROJECT_NAME}_core
   src/balance_controller.cpp
   src/body_trajectory.cpp
   src/joint_command.cpp
+  src/state_estimator.cpp
   src/controller.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 # The core needs only hexapod_description's library (no roscpp): hexapod_description_LIBRARIES, set by
@@ -66,10 +67,15 @@ add_executable(hexapod_control_bench bench/control_bench.cpp)
 target_link_libraries(hexapod_control_bench ${PROJECT_NAME}_core)
 target_compile_definitions(hexapod_control_bench PRIVATE HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
 install(TARGETS hexapod_control_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# the state estimator's update time on a synthetic walk
+add_executable(hexapod_estimation_bench bench/estimation_bench.cpp)
+target_link_libraries(hexapod_estimation_bench ${PROJECT_NAME}_core)
+target_compile_definitions(hexapod_estimation_bench PRIVATE HEXAPOD_DESCRIPTION_DIR="${HEXAPOD_DESCRIPTION_SHARE}")
+install(TARGETS hexapod_estimation_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  foreach(t kinematics gait foothold swing balance controller)
+  foreach(t kinematics gait foothold swing balance controller estimator)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core NLopt::nlopt gtest_main)
     target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE

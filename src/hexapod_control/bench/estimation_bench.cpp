@@ -1,0 +1,151 @@
+// hexapod_estimation_bench: StateEstimator::update() time on a synthetic walk (no simulator): the body
+// moves forward with small oscillations over feet held in the world; the IMU carries the realistic noise
+// (BMI088-class densities) and a gyro bias, the encoders are the IK of the feet quantised to 14 bits. Two
+// cases: a tripod gait (3 stance feet, alternating every 0.3 s) and all six feet in stance (the body sways
+// over them). Prints `BENCH estimation.update median_us=... p99_us=...` (the worse of the two cases) with
+// both cases as extra keys, and the synthetic walk's final errors (make bench collects the lines).
+#include "hexapod_control/leg_kinematics.h"
+#include "hexapod_control/state_estimator.h"
+
+#include <hexapod_description/robot_description.h>
+#include <hexapod_description/statistics.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace hexapod_control;
+using Clock = std::chrono::steady_clock;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+constexpr double kDt = 0.001;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kStance = 0.3;  // [s]
+
+struct Pose {
+  Vector3d p, a;
+  Matrix3d R;
+};
+/// Body pose at t: forward at vx (tripod) or swaying in place (six feet), roll/pitch/yaw oscillations.
+Pose pose(double t, bool walk) {
+  Pose s;
+  const double w = 2 * kPi / 0.6;
+  if (walk) {
+    s.p = Vector3d(0.2 * t, 0.01 * std::sin(w * t), 0.25 + 0.005 * std::sin(2 * w * t));
+    s.a = Vector3d(0, -0.01 * w * w * std::sin(w * t), -0.005 * 4 * w * w * std::sin(2 * w * t));
+  } else {
+    s.p = Vector3d(0.03 * std::sin(w * t), 0.02 * std::sin(0.5 * w * t), 0.25 + 0.01 * std::sin(w * t));
+    s.a = Vector3d(-0.03 * w * w * std::sin(w * t), -0.02 * 0.25 * w * w * std::sin(0.5 * w * t),
+                   -0.01 * w * w * std::sin(w * t));
+  }
+  s.R = (Eigen::AngleAxisd(0.05 * std::sin(0.5 * w * t), Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(0.015 * std::sin(2 * w * t), Vector3d::UnitY()) *
+         Eigen::AngleAxisd(0.02 * std::sin(w * t), Vector3d::UnitX()))
+            .toRotationMatrix();
+  return s;
+}
+Vector3d bodyRate(double t, bool walk) {
+  const double h = 1e-5;
+  const Eigen::AngleAxisd aa(pose(t - h, walk).R.transpose() * pose(t + h, walk).R);
+  return aa.angle() * aa.axis() / (2 * h);
+}
+
+struct CaseResult {
+  double median, p99, pos_err, yaw_err_deg;
+  size_t ticks;
+};
+
+CaseResult runCase(const hexapod_description::RobotDescription& robot, bool tripod, int ticks) {
+  const int n = robot.numLegs();
+  std::vector<LegKinematics> kin;
+  for (const auto& leg : robot.legs) kin.emplace_back(leg);
+  auto nominal = [&](int i, double t) {  // foothold of leg i for the body at t, ground z = 0
+    const Pose b = pose(t, tripod);
+    const double yaw = std::atan2(b.R(1, 0), b.R(0, 0));
+    const double m = kin[i].mountYaw();
+    Vector3d f = robot.legs[i].hip_position + 0.24 * Vector3d(std::cos(m), std::sin(m), 0);
+    f = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * f;
+    return Vector3d(b.p.x() + f.x(), b.p.y() + f.y(), robot.legs[i].foot_radius);
+  };
+  std::vector<Vector3d> foot(n), lift(n), target(n);
+  std::vector<double> t_lift(n, 0.0);
+  std::vector<bool> stance(n, true);
+  for (int i = 0; i < n; ++i) foot[i] = nominal(i, 0.0);
+
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double sg = 2.44e-4 / std::sqrt(kDt), sa = 1.72e-3 / std::sqrt(kDt), step = 2 * kPi / 16384;
+  const Vector3d gyro_bias(0.004, -0.003, 0.005);
+  const double t_walk = 1.0;  // standing (initialisation) before the timed ticks
+  StateEstimator est(robot, StateEstimator::Config());
+  hexapod_description::SensorData s;
+  s.q.resize(robot.numJoints());
+  s.qd.setZero(robot.numJoints());
+  s.tau.setZero(robot.numJoints());
+  std::vector<double> us;
+  us.reserve(ticks);
+  const int total = static_cast<int>(t_walk / kDt) + ticks;
+  for (int k = 1; k <= total; ++k) {
+    const double t = k * kDt;
+    const double tb = std::max(t - t_walk, 0.0);  // the body moves after t_walk
+    const Pose b = pose(tb, tripod);
+    const int phase = tripod && tb > 0 ? static_cast<int>(tb / kStance) % 2 : -1;
+    for (int i = 0; i < n; ++i) {
+      const auto& g = robot.tripod_groups[0];
+      const bool st = phase < 0 || (phase == 0) == (std::find(g.begin(), g.end(), i) != g.end());
+      if (st && !stance[i]) foot[i] = nominal(i, tb + kStance / 2);
+      if (!st && stance[i]) {
+        lift[i] = foot[i];
+        target[i] = nominal(i, tb + 1.5 * kStance);
+        t_lift[i] = tb;
+      }
+      stance[i] = st;
+      Vector3d w = foot[i];
+      if (!st) {
+        const double u = std::min((tb - t_lift[i]) / kStance, 1.0);
+        w = lift[i] + u * (target[i] - lift[i]) + Vector3d(0, 0, 0.05 * std::sin(kPi * u));
+      }
+      Vector3d q;
+      kin[i].inverse(b.R.transpose() * (w - b.p) - robot.legs[i].hip_position, q);
+      for (int j = 0; j < 3; ++j) s.q[3 * i + j] = std::round(q[j] / step) * step;
+    }
+    s.tick = k;
+    s.stamp = t;
+    s.imu_valid = true;
+    s.gyro = (tb > 0 ? bodyRate(tb, tripod) : Vector3d::Zero()) + gyro_bias +
+             sg * Vector3d(n01(rng), n01(rng), n01(rng));
+    s.accel = b.R.transpose() * ((tb > 0 ? b.a : Vector3d::Zero()) + Vector3d(0, 0, 9.81)) +
+              sa * Vector3d(n01(rng), n01(rng), n01(rng));
+    const auto t0 = Clock::now();
+    est.update(s, stance);
+    const double dt_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    if (t > t_walk && est.ready()) us.push_back(dt_us);
+  }
+  const Pose b = pose(std::max(total * kDt - t_walk, 0.0), tripod);
+  const Matrix3d dR = b.R * est.estimate().rotation.transpose();
+  return {hexapod_description::percentile(us, 0.5), hexapod_description::percentile(us, 0.99),
+          (est.estimate().position - b.p).head<2>().norm(), std::atan2(dR(1, 0), dR(0, 0)) * 180 / kPi,
+          us.size()};
+}
+}  // namespace
+
+int main() {
+  const std::string dir = HEXAPOD_DESCRIPTION_DIR;
+  const auto robot = hexapod_description::loadRobotDescription(dir + "/urdf/hexapod.urdf", dir + "/config/robot.yaml");
+  const int ticks = 30000;
+  const CaseResult c3 = runCase(robot, true, ticks);
+  const CaseResult c6 = runCase(robot, false, ticks);
+  std::printf("BENCH estimation.update median_us=%.2f p99_us=%.2f stance3_median_us=%.2f stance3_p99_us=%.2f "
+              "stance6_median_us=%.2f stance6_p99_us=%.2f ticks=%zu\n",
+              std::max(c3.median, c6.median), std::max(c3.p99, c6.p99), c3.median, c3.p99, c6.median, c6.p99,
+              c3.ticks + c6.ticks);
+  std::printf("BENCH estimation.synthetic_walk pos_err_m=%.4f yaw_err_deg=%.3f distance_m=%.2f\n", c3.pos_err,
+              std::abs(c3.yaw_err_deg), 0.2 * ticks * kDt);
+  return 0;
+}
