@@ -305,32 +305,39 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
     }
     const Vec3 fw = m.R * fb;
     const Vec3 a = fw - Vec3(0, 0, config_.gravity);
-    // transition of the first 15 error states (the rest is identity)
-    Eigen::Matrix<double, 15, 15> F = Eigen::Matrix<double, 15, 15>::Identity();
-    const Mat3 Sf = hat(fw);
-    const double dt2 = 0.5 * dt * dt;
-    F.block<3, 3>(kP, kV).diagonal().setConstant(dt);
-    F.block<3, 3>(kP, kT) = -dt2 * Sf;
-    F.block<3, 3>(kV, kT) = -dt * Sf;
-    if (imu_ok) {
-      F.block<3, 3>(kP, kBa) = -dt2 * m.R;
-      F.block<3, 3>(kV, kBa) = -dt * m.R;
-      F.block<3, 3>(kT, kBg) = -dt * m.R;
-    }
-    // nominal strapdown
-    m.p += m.v * dt + a * dt2;
+    // nominal strapdown (the transition below uses R at the start of the step)
+    const Mat3 R0 = m.R;
+    m.p += m.v * dt + a * 0.5 * dt * dt;
     m.v += a * dt;
     m.R = m.R * expSO3(w * dt);
     {  // keep R orthonormal
       Eigen::Quaterniond qr(m.R);
       m.R = qr.normalized().toRotationMatrix();
     }
-    // covariance by blocks
-    const Eigen::Matrix<double, 15, 15> P11 = P.topLeftCorner<15, 15>();
-    P.topLeftCorner<15, 15>().noalias() = F * P11 * F.transpose();
-    const Eigen::Matrix<double, 15, 3 * kMaxLegs> P12 = P.topRightCorner<15, 3 * kMaxLegs>();
-    P.topRightCorner<15, 3 * kMaxLegs>().noalias() = F * P12;
-    P.bottomLeftCorner<3 * kMaxLegs, 15>() = P.topRightCorner<15, 3 * kMaxLegs>().transpose();
+    // covariance: F = I + E with E non-zero in six 3x3 blocks of the first 15 rows (p,v dt I; p,theta and
+    // v,theta from the specific force; p,b_a and v,b_a; theta,b_g). F P F^T = (P + E P) + (P + E P) E^T,
+    // applied in place by block rows, then block columns, in an order that reads each source block before
+    // it is modified.
+    const double dt2 = 0.5 * dt * dt;
+    const Mat3 Sf = hat(fw);
+    const Mat3 Apt = -dt2 * Sf, Avt = -dt * Sf;
+    const Mat3 Apb = -dt2 * R0, Avb = -dt * R0, Atg = -dt * R0;
+    P.middleRows<3>(kP) += dt * P.middleRows<3>(kV);
+    P.middleRows<3>(kP).noalias() += Apt * P.middleRows<3>(kT);
+    if (imu_ok) P.middleRows<3>(kP).noalias() += Apb * P.middleRows<3>(kBa);
+    P.middleRows<3>(kV).noalias() += Avt * P.middleRows<3>(kT);
+    if (imu_ok) {
+      P.middleRows<3>(kV).noalias() += Avb * P.middleRows<3>(kBa);
+      P.middleRows<3>(kT).noalias() += Atg * P.middleRows<3>(kBg);
+    }
+    P.middleCols<3>(kP) += dt * P.middleCols<3>(kV);
+    P.middleCols<3>(kP).noalias() += P.middleCols<3>(kT) * Apt.transpose();
+    if (imu_ok) P.middleCols<3>(kP).noalias() += P.middleCols<3>(kBa) * Apb.transpose();
+    P.middleCols<3>(kV).noalias() += P.middleCols<3>(kT) * Avt.transpose();
+    if (imu_ok) {
+      P.middleCols<3>(kV).noalias() += P.middleCols<3>(kBa) * Avb.transpose();
+      P.middleCols<3>(kT).noalias() += P.middleCols<3>(kBg) * Atg.transpose();
+    }
     P.block<3, 3>(kV, kV).diagonal().array() += qa * qa * dt;
     P.block<3, 3>(kP, kP).diagonal().array() += qa * qa * dt * dt * dt / 3.0;
     P.block<3, 3>(kT, kT).diagonal().array() += qg * qg * dt;
@@ -415,7 +422,8 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
     for (int k = 0; k < nl; ++k)
       if (m.anchored[k]) m.foot[k] += dx.segment<3>(kF + 3 * k);
   }
-  P = 0.5 * (P + P.transpose());
+  for (int r = 1; r < kN; ++r)  // symmetrise (rounding)
+    for (int c = 0; c < r; ++c) P(r, c) = P(c, r) = 0.5 * (P(r, c) + P(c, r));
 
   // ---- outputs ----
   status_ = imu_age_ > config_.imu_timeout ? Status::kNoImu : Status::kReady;
