@@ -34,7 +34,7 @@ Eigen::Vector3d ContactDetector::footForce(const LegKinematics& leg, const Eigen
   // keeps the estimate bounded when the leg is stretched (J singular).
   const Eigen::Matrix3d J = leg.jacobian(q);
   const Eigen::Matrix3d JJt = J * J.transpose();
-  constexpr double kLambda2 = 1e-4;  // (1 cm)^2
+  constexpr double kLambda2 = 1e-6;  // (1 mm)^2: a bias below 0.1 % of the force in the workspace
   const Eigen::Vector3d f_applied = (JJt + kLambda2 * Eigen::Matrix3d::Identity()).ldlt().solve(J * tau);
   return -f_applied;
 }

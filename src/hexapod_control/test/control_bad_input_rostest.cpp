@@ -57,7 +57,7 @@ class FakeSim {
   /// Ticks until a request newer than `after_step` arrived (false after max_ticks).
   bool tickUntilRequest(unsigned after_step, int max_ticks, hexapod_msgs::FootholdRequest& out) {
     for (int k = 0; k < max_ticks; ++k) {
-      if (!tick(true)) return false;
+      if (!tick()) return false;
       for (int w = 0; w < 20; ++w) {
         {
           std::lock_guard<std::mutex> l(m_);
