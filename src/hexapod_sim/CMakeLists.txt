@@ -24,7 +24,7 @@ catkin_package(
   DEPENDS EIGEN3 urdfdom YAML_CPP)
 
 # ROS-free core: URDF -> btMultiBody, actuators, terrain, contacts, IMU, depth camera.
-add_library(${PROJECT_NAME}_core src/simulator.cpp src/terrain.cpp src/depth_camera.cpp)
+add_library(${PROJECT_NAME}_core src/simulator.cpp src/sensor_model.cpp src/terrain.cpp src/depth_camera.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${hexapod_description_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   )
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
@@ -56,7 +56,7 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  foreach(t simulator terrain camera)
+  foreach(t simulator terrain camera sensor_model)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core gtest_main)
     target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE HEXAPOD_SIM_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

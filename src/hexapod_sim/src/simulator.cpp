@@ -10,6 +10,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 #include <urdf_model/model.h>
@@ -19,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -121,6 +123,13 @@ struct Simulator::Impl {
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  /// Coulomb friction: one velocity-target-0 motor per actuated joint, impulse bounded by friction * h.
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> friction_motors;
+
+  // actuator model state (SimConfig::actuators)
+  std::deque<JointCommandData> pending;  ///< commands waiting out the transport delay (oldest first)
+  JointCommandData applied;              ///< the command the PD used in the last step
+  Eigen::VectorXd motor_tau;             ///< lagged motor torque [N m]
 
   Terrain terrain;
   std::vector<std::unique_ptr<btCollisionObject>> terrain_objects;
@@ -133,6 +142,7 @@ struct Simulator::Impl {
     if (world) {
       for (auto& o : terrain_objects) world->removeCollisionObject(o.get());
       for (auto& l : limits) world->removeMultiBodyConstraint(l.get());
+      for (auto& f : friction_motors) world->removeMultiBodyConstraint(f.get());
       for (auto& c : colliders) world->removeCollisionObject(c.get());
       if (mb) world->removeMultiBody(mb.get());
     }
@@ -408,6 +418,23 @@ void Simulator::Impl::build(const std::vector<std::string>& actuated, const std:
       world->addMultiBodyConstraint(limits.back().get());
     }
   }
+
+  // 8. Coulomb joint friction (actuator model): a velocity constraint towards 0 whose impulse per step is
+  // bounded by coulomb_friction * h holds a joint against smaller torques and brakes a moving one with
+  // exactly coulomb_friction (no tanh creep, no stiff explicit term)
+  if (cfg.actuators.coulomb_friction > 0) {
+    const double h = cfg.dt / cfg.substeps;
+    for (const auto& j : joints) {
+      // Bullet solves a multibody constraint only in the island of a link collider
+      if (!bodies[j.body].collider)
+        throw SimError(src + ": joint '" + j.name + "' moves link '" + bodies[j.body].root_link +
+                       "' that has no collision shape; Coulomb joint friction (SimConfig.actuators.coulomb_friction) "
+                       "needs one");
+      friction_motors.push_back(
+          std::make_unique<btMultiBodyJointMotor>(mb.get(), j.mb_link, 0.0, cfg.actuators.coulomb_friction * h));
+      world->addMultiBodyConstraint(friction_motors.back().get());
+    }
+  }
 }
 
 void Simulator::Impl::buildTerrain(const Terrain& t, const SimConfig& cfg) {
@@ -449,6 +476,14 @@ void Simulator::Impl::buildTerrain(const Terrain& t, const SimConfig& cfg) {
 
 // ---------------------------------------------------------------------------------------------------
 
+void ActuatorConfig::validate() const {
+  namespace v = hexapod_description::validation;
+  v::requireRange("ActuatorConfig.time_constant", time_constant, 0.0, 1.0, "s");
+  v::requireRange("ActuatorConfig.delay_ticks", delay_ticks, 0, 1000, "ticks");
+  v::requireRange("ActuatorConfig.coulomb_friction", coulomb_friction, 0.0, 1000.0, "N m");
+  v::requireRange("ActuatorConfig.viscous_friction", viscous_friction, 0.0, 1000.0, "N m s/rad");
+}
+
 void SimConfig::validate() const {
   namespace v = hexapod_description::validation;
   v::requirePositive("SimConfig.dt", dt, "s");
@@ -470,6 +505,7 @@ void SimConfig::validate() const {
   v::requireNonNegative("SimConfig.max_kd", max_kd, "N m s/rad");
   v::requirePositive("SimConfig.max_effort_factor", max_effort_factor);
   v::requireNonNegative("SimConfig.contact_distance", contact_distance, "m");
+  actuators.validate();
 }
 
 Simulator::Simulator(const hexapod_description::RobotDescription& desc, const Terrain& terrain, const SimConfig& config)
@@ -503,6 +539,7 @@ void Simulator::init(const Terrain& terrain) {
     throw SimError("SimConfig::spawn_q has " + std::to_string(config_.spawn_q.size()) + " values, the robot " +
                    std::to_string(n) + " joints");
   state_.q = state_.qd = state_.tau = Eigen::VectorXd::Zero(n);
+  impl_->motor_tau = Eigen::VectorXd::Zero(n);
   state_.feet.assign(impl_->feet.size(), FootContactState());
   loadTerrain(terrain);
 }
@@ -605,6 +642,10 @@ void Simulator::resetRobot(const Eigen::Isometry3d& base_pose, const Eigen::Vect
     impl_->world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(col->getBroadphaseHandle(),
                                                                                  impl_->dispatcher.get());
   command_ = JointCommandData::hold(q, config_.default_kp, config_.default_kd);
+  impl_->pending.clear();
+  impl_->applied = command_;
+  impl_->motor_tau.setZero();  // the hold command's PD torque at the reset pose
+  state_.tau.setZero();
   error_.clear();
   updateState(true);
 }
@@ -641,21 +682,44 @@ bool Simulator::setCommand(const JointCommandData& c, std::string* why) {
   return true;
 }
 
+const JointCommandData& Simulator::appliedCommand() const { return impl_->applied; }
+
 void Simulator::step() {
   if (failed()) throw SimError("simulation stopped: " + error_);
   auto& mb = *impl_->mb;
   const double h = config_.dt / config_.substeps;
   const int n = numJoints();
+  const ActuatorConfig& act = config_.actuators;
+  // transport delay: the command set before this step acts delay_ticks steps later
+  if (act.delay_ticks == 0) {
+    impl_->applied = command_;
+  } else {
+    auto& pending = impl_->pending;
+    pending.push_back(command_);
+    while (static_cast<int>(pending.size()) > act.delay_ticks + 1) pending.pop_front();
+    if (static_cast<int>(pending.size()) == act.delay_ticks + 1) impl_->applied = pending.front();
+  }
+  const JointCommandData& cmd = impl_->applied;
+  // first-order torque lag, exact discretisation over one substep (alpha = 1: no lag)
+  const double alpha = act.time_constant > 0 ? 1.0 - std::exp(-h / act.time_constant) : 1.0;
+  Eigen::VectorXd& motor = impl_->motor_tau;
   for (int s = 0; s < config_.substeps; ++s) {
     mb.clearForcesAndTorques();
     for (int i = 0; i < n; ++i) {
       const auto& j = impl_->joints[i];
       const double q = mb.getJointPos(j.mb_link), qd = mb.getJointVel(j.mb_link);
-      double tau = command_.effort[i] + command_.kp[i] * (command_.position[i] - q) +
-                   command_.kd[i] * (command_.velocity[i] - qd);  // Eq. 23
+      double tau = cmd.effort[i] + cmd.kp[i] * (cmd.position[i] - q) + cmd.kd[i] * (cmd.velocity[i] - qd);  // Eq. 23
       if (j.effort > 0) tau = std::clamp(tau, -j.effort, j.effort);
+      if (alpha < 1.0) {
+        motor[i] += alpha * (tau - motor[i]);
+        tau = motor[i];
+      } else {
+        motor[i] = tau;
+      }
       state_.tau[i] = tau;
-      mb.addJointTorque(j.mb_link, tau - j.damping * qd);
+      double applied = tau - j.damping * qd;
+      if (act.viscous_friction > 0) applied -= act.viscous_friction * qd;
+      mb.addJointTorque(j.mb_link, applied);
     }
     impl_->world->stepSimulation(h, 0, h);
   }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <hexapod_description/robot_types.h>
+#include <hexapod_sim/actuator_config.h>
 #include <hexapod_sim/terrain.h>
 
 #include <Eigen/Core>
@@ -70,6 +71,9 @@ struct SimConfig {
 
   double contact_distance = 0.002;  ///< a foot counts as in contact at Bullet distance <= this [m]
 
+  /// Actuator lag, command delay and joint friction (actuator_config.h); default: ideal actuators.
+  ActuatorConfig actuators;
+
   /// Throws hexapod_description::ParameterError naming the first bad field ("SimConfig.dt = 0 is out of
   /// range: allowed (0, inf) s"). The Simulator constructors call it. `gravity` is not checked: it is the
   /// input through which the tests inject a numerical blow-up (the ROS layer bounds it).
@@ -81,7 +85,7 @@ using hexapod_description::JointCommandData;
 /// Contact state of one foot (sum over its contact points with the terrain; point force-weighted).
 using hexapod_description::FootContactState;
 
-/// Ideal IMU at the base_link origin, axes of base_link.
+/// Ideal IMU at the base_link origin, axes of base_link (ground truth; SensorModel adds noise and bias).
 struct ImuState {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< odom <- base_link
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< [rad/s] in base_link
@@ -98,7 +102,8 @@ struct SimState {
   Eigen::Vector3d base_angular_velocity_body = Eigen::Vector3d::Zero();   ///< [rad/s] in base_link
   Eigen::VectorXd q;    ///< joint positions [rad], joint order
   Eigen::VectorXd qd;   ///< joint velocities [rad/s]
-  Eigen::VectorXd tau;  ///< applied (clamped) actuator torque of the last substep [N m]
+  Eigen::VectorXd tau;  ///< motor torque of the last substep [N m]: PD torque after the actuator lag and the
+                        ///< clamp to the effort limit, before joint friction (SimConfig::actuators)
   std::vector<FootContactState> feet;  ///< foot order (footLinks())
   ImuState imu;
 };
@@ -123,7 +128,8 @@ class Simulator {
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  /// Validates and stores a command (held until the next one). Returns false, leaves the previous
+  /// Validates and stores a command (held until the next one; with SimConfig::actuators.delay_ticks = d it
+  /// takes effect d ticks late). Returns false, leaves the previous
   /// command in force and counts the rejection if invalid; `why` receives the reason.
   bool setCommand(const JointCommandData& command, std::string* why = nullptr);
   /// One control tick of config().dt: `substeps` Bullet steps, the actuator model evaluated at each.
@@ -150,7 +156,10 @@ class Simulator {
   bool failed() const { return !error_.empty(); }
   const std::string& error() const { return error_; }
   uint64_t rejectedCommands() const { return rejected_commands_; }
+  /// The last accepted command (not yet in force while it waits out the actuator delay).
   const JointCommandData& currentCommand() const { return command_; }
+  /// The command the joints' PD used in the last step (the delayed one).
+  const JointCommandData& appliedCommand() const;
 
   const SimConfig& config() const { return config_; }
   const std::vector<std::string>& jointNames() const;
