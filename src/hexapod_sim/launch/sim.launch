@@ -1,7 +1,8 @@
 <launch>
   <!-- The Bullet simulator, hexapod_sim/BulletSimNodelet, named bullet_sim. Args: terrain (a name in
        config/terrains, or terrain_file), lockstep, real_time (+ real_time_factor), lockstep_timeout, camera,
-       use_sim_time, and manager: empty runs the simulator standalone in its own process; the name of a
+       use_sim_time, sensor_profile (realistic | ideal), sensor_seed, publish_ground_truth_tf (the true pose on
+       TF odom -> base_link, for tests without a state estimator), and manager: empty runs the simulator standalone in its own process; the name of a
        nodelet manager loads it there (with the controller in the same manager, /low_state and
        /joint_command pass as pointers). -->
   <arg name="terrain" default="flat"/>
@@ -12,6 +13,9 @@
   <arg name="lockstep_timeout" default="1.0"/>
   <arg name="camera" default="true"/>
   <arg name="manager" default=""/>
+  <arg name="sensor_profile" default="realistic"/>
+  <arg name="sensor_seed" default="1"/>
+  <arg name="publish_ground_truth_tf" default="false"/>
   <arg name="use_sim_time" default="true"/>
   <arg name="urdf_path" default="$(find hexapod_description)/urdf/hexapod.urdf"/>
   <arg name="robot_yaml" default="$(find hexapod_description)/config/robot.yaml"/>
@@ -27,5 +31,8 @@
     <param name="mode/real_time_factor" value="$(arg real_time_factor)"/>
     <param name="mode/lockstep_timeout" value="$(arg lockstep_timeout)"/>
     <param name="camera/enabled" value="$(arg camera)"/>
+    <param name="sensors/profile" value="$(arg sensor_profile)"/>
+    <param name="sensors/seed" value="$(arg sensor_seed)"/>
+    <param name="publish_ground_truth_tf" value="$(arg publish_ground_truth_tf)"/>
   </node>
 </launch>

@@ -1,5 +1,7 @@
 // rostest of bullet_sim in free-running real-time mode: every topic at its rate in sim time, the
 // robot holding a standing command stays put, bad commands are rejected and counted, services work.
+// bullet_sim.test runs it with the realistic sensor profile (measured /low_state, no TF from the truth),
+// bullet_sim_ideal.test with the ideal profile and publish_ground_truth_tf.
 #include "rostest_util.h"
 
 #include <hexapod_msgs/FootContactArray.h>
@@ -36,6 +38,11 @@ struct Recorder {
   std::atomic<int> markers{0};
   std::atomic<int> last_cloud_points{0};
   std::atomic<int> malformed_low_states{0};
+  std::atomic<int> unquantised_low_states{0};  ///< realistic profile: an angle off the 14-bit grid
+  std::atomic<int> imu_with_orientation{0};    ///< messages whose orientation_covariance[0] != -1
+  std::atomic<int> imu_without_orientation{0};  ///< messages whose orientation_covariance[0] == -1
+  std::atomic<int> low_states{0};
+  std::atomic<uint32_t> epoch{0};
   void add(const std::string& topic, const ros::Time& t) {
     std::lock_guard<std::mutex> l(mu);
     stamps[topic].push_back(t.toSec());
@@ -65,7 +72,7 @@ TEST(BulletSim, PublishesEveryTopicAtItsRate) {
   const double t0 = rec.clock + 0.2, t1 = t0 + 3.0;
   ASSERT_TRUE(waitClock(t1 + 0.3, 60.0));
   const double T = t1 - t0;
-  // the configured rates (config/sim.yaml); /low_state and /foot_contacts come every tick
+  // the configured rates (config/sim.yaml); /low_state and /ground_truth/foot_contacts come every tick
   ros::NodeHandle sim("/bullet_sim");
   double clock_rate = 0, js_rate = 0, imu_rate = 0, odom_rate = 0, camera_rate = 0;
   ASSERT_TRUE(sim.getParam("rates/clock", clock_rate) && sim.getParam("rates/joint_states", js_rate) &&
@@ -84,7 +91,26 @@ TEST(BulletSim, PublishesEveryTopicAtItsRate) {
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
   std::string err;
-  EXPECT_TRUE(buffer.canTransform("odom", "base_link", ros::Time(0), ros::Duration(5.0), &err)) << err;
+  bool truth_tf = false;
+  sim.param("publish_ground_truth_tf", truth_tf, false);
+  if (truth_tf) {
+    EXPECT_TRUE(buffer.canTransform("odom", "base_link", ros::Time(0), ros::Duration(5.0), &err)) << err;
+  } else {  // odom -> base_link is the state estimator's: the simulator keeps the truth off TF
+    EXPECT_FALSE(buffer.canTransform("odom", "base_link", ros::Time(0), ros::Duration(2.0), &err));
+  }
+}
+
+TEST(BulletSim, LowStateCarriesWhatTheProfileMeasures) {
+  ASSERT_TRUE(waitClock(0.5, 60.0));
+  std::string profile;
+  ASSERT_TRUE(ros::NodeHandle("/bullet_sim").getParam("sensors/profile", profile));
+  ASSERT_GT(rec.low_states.load(), 100);
+  if (profile == "realistic") {
+    EXPECT_EQ(rec.unquantised_low_states.load(), 0);  // 14-bit encoder angles
+    EXPECT_EQ(rec.imu_with_orientation.load(), 0);    // REP-145: no orientation
+  } else {
+    EXPECT_EQ(rec.imu_without_orientation.load(), 0);
+  }
 }
 
 TEST(BulletSim, StandingCommandHoldsThePoseFor10s) {
@@ -151,10 +177,12 @@ TEST(BulletSim, ServicesResetAndReportBadTerrain) {
   rr.request.pose.position.x = 1.0;
   rr.request.pose.position.z = 0.3;
   rr.request.pose.orientation.w = 1.0;
+  const uint32_t epoch0 = rec.epoch;
   ASSERT_TRUE(ros::service::call("/bullet_sim/reset_robot", rr));
   EXPECT_TRUE(rr.response.success) << rr.response.message;
   const double t = rec.clock;
   ASSERT_TRUE(waitClock(t + 1.0, 30.0));
+  EXPECT_EQ(rec.epoch.load(), epoch0 + 1);  // a teleport starts a new epoch of /low_state
   {
     std::lock_guard<std::mutex> l(rec.mu);  // released before waiting on callbacks below
     EXPECT_NEAR(rec.poses.back().second.x(), 1.0, 0.02);
@@ -171,6 +199,8 @@ TEST(BulletSim, ServicesResetAndReportBadTerrain) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(5.0);
   while (rec.markers != 9 && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
   EXPECT_EQ(rec.markers.load(), 9);
+  ASSERT_TRUE(waitClock(rec.clock + 0.2, 30.0));
+  EXPECT_EQ(rec.epoch.load(), epoch0 + 2);  // so does a new terrain
 }
 
 int main(int argc, char** argv) {
@@ -184,20 +214,30 @@ int main(int argc, char** argv) {
   }, ros::VoidConstPtr(), hints));
   subs.push_back(nh.subscribe<hexapod_msgs::LowState>("/low_state", 5000, [](const hexapod_msgs::LowState::ConstPtr& m) {
     rec.add("low_state", m->header.stamp);
-    // one tick, whole: stamp = tick * dt, every joint, every foot, the IMU in base_link
+    // one tick, whole: stamp = tick * dt, every joint, the IMU in base_link
     const bool ok = std::abs(m->header.stamp.toSec() - 1e-3 * static_cast<double>(m->tick)) < 1e-9 &&
                     static_cast<int>(m->joints.name.size()) == desc.numJoints() &&
                     m->joints.position.size() == m->joints.name.size() &&
                     m->joints.velocity.size() == m->joints.name.size() &&
-                    static_cast<int>(m->contacts.size()) == desc.numLegs() && m->imu.header.frame_id == "base_link" &&
+                    m->joints.effort.size() == m->joints.name.size() && m->imu.header.frame_id == "base_link" &&
                     m->joints.header.stamp == m->header.stamp && m->imu.header.stamp == m->header.stamp;
     if (!ok) ++rec.malformed_low_states;
+    ++rec.low_states;
+    rec.epoch = m->epoch;
+    if (m->imu.orientation_covariance[0] != -1.0) ++rec.imu_with_orientation;
+    else ++rec.imu_without_orientation;
+    const double step = 2 * M_PI / 16384.0;
+    for (double q : m->joints.position)
+      if (std::abs(q / step - std::round(q / step)) > 1e-6) {
+        ++rec.unquantised_low_states;
+        break;
+      }
   }, ros::VoidConstPtr(), hints));
   subs.push_back(nh.subscribe<sensor_msgs::JointState>("/joint_states", 5000, [](const sensor_msgs::JointState::ConstPtr& m) {
     rec.add("joint_states", m->header.stamp);
   }, ros::VoidConstPtr(), hints));
   subs.push_back(nh.subscribe<hexapod_msgs::FootContactArray>(
-      "/foot_contacts", 5000, [](const hexapod_msgs::FootContactArray::ConstPtr& m) { rec.add("foot_contacts", m->header.stamp); },
+      "/ground_truth/foot_contacts", 5000, [](const hexapod_msgs::FootContactArray::ConstPtr& m) { rec.add("foot_contacts", m->header.stamp); },
       ros::VoidConstPtr(), hints));
   subs.push_back(nh.subscribe<sensor_msgs::Imu>("/imu/data", 5000, [](const sensor_msgs::Imu::ConstPtr& m) {
     rec.add("imu", m->header.stamp);

@@ -7,6 +7,12 @@
 // travel as shared pointers between the two threads: one thread wake-up per direction and no serialisation,
 // the way gazebo_ros_control runs controllers inside the simulator's process. Standalone (`nodelet
 // standalone`, or the bullet_sim executable) it is an ordinary node.
+//
+// What the robot measures (/low_state, /joint_states, /imu/data) comes from hexapod_sim::SensorModel with the
+// profile of sensors/profile (realistic: noisy, biased IMU without orientation, quantised encoders,
+// finite-difference velocity, noisy torque, lagged and delayed actuators with friction). The truth goes to
+// /ground_truth/odom and /ground_truth/foot_contacts only; TF odom -> base_link is the state estimator's,
+// unless publish_ground_truth_tf asks for the true pose (tests without an estimator).
 #include <hexapod_description/ros/nodelet_init.h>
 #include <hexapod_msgs/FootContactArray.h>
 #include <hexapod_msgs/JointCommand.h>
@@ -18,6 +24,7 @@
 #include <hexapod_msgs/ResetRobot.h>
 #include <hexapod_sim/depth_camera.h>
 #include <hexapod_sim/ros/params.h>
+#include <hexapod_sim/sensor_model.h>
 #include <hexapod_sim/simulator.h>
 
 #include <geometry_msgs/TransformStamped.h>
@@ -40,7 +47,6 @@
 #include <chrono>
 #include <map>
 #include <memory>
-#include <random>
 #include <thread>
 
 namespace hexapod_sim {
@@ -87,6 +93,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
       cfg.spawn_q = Eigen::Map<const Eigen::VectorXd>(params_.spawn_joint_positions.data(), desc_.numJoints());
     }
     sim_ = std::make_unique<Simulator>(desc_, loadTerrainFile(params_.terrain_path), cfg);
+    sensors_ = std::make_unique<SensorModel>(params_.sensors, sim_->jointEffort(), cfg.dt, params_.sensor_seed);
     if (params_.camera_enabled) camera_ = std::make_unique<DepthCamera>(params_.camera);
     for (int i = 0; i < sim_->numJoints(); ++i) joint_index_[sim_->jointNames()[i]] = i;
 
@@ -94,7 +101,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1000);
     low_state_pub_ = nh_.advertise<hexapod_msgs::LowState>("/low_state", 1000);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 1000);
-    contact_pub_ = nh_.advertise<hexapod_msgs::FootContactArray>("/foot_contacts", 1000);
+    contact_pub_ = nh_.advertise<hexapod_msgs::FootContactArray>("/ground_truth/foot_contacts", 1000);
     imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/imu/data", 1000);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/ground_truth/odom", 500);
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/points", 2);
@@ -110,11 +117,14 @@ class BulletSimNodelet : public nodelet::Nodelet {
     clock_every_ = every(params_.clock_rate);
     joint_states_every_ = every(params_.joint_states_rate);
     imu_every_ = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (params_.imu_rate * cfg.dt))));
-    tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
-    NODELET_INFO("bullet_sim: %d joints, terrain '%s' (%zu boxes), %s mode, camera %s %dx%d at %.0f Hz",
+    if (params_.publish_ground_truth_tf) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+    NODELET_INFO("bullet_sim: %d joints, terrain '%s' (%zu boxes), %s mode, camera %s %dx%d at %.0f Hz, sensors '%s' "
+                 "(seed %lu, gyro bias %.4f %.4f %.4f rad/s), ground-truth TF %s",
              sim_->numJoints(), sim_->terrain().name.c_str(), sim_->terrain().boxes.size(),
              params_.lockstep ? "lockstep" : (params_.real_time ? "real-time" : "free-running"),
-             params_.camera_enabled ? "on" : "off", params_.camera.width, params_.camera.height, params_.camera_rate);
+             params_.camera_enabled ? "on" : "off", params_.camera.width, params_.camera.height, params_.camera_rate,
+             params_.sensors.name.c_str(), static_cast<unsigned long>(params_.sensor_seed), sensors_->gyroBias().x(),
+             sensors_->gyroBias().y(), sensors_->gyroBias().z(), tf_ ? "on" : "off");
   }
 
   int run() {
@@ -223,6 +233,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
       if (!req.joint_positions.empty())
         q = Eigen::Map<const Eigen::VectorXd>(req.joint_positions.data(), req.joint_positions.size());
       sim_->resetRobot(pose, q);
+      sensors_->reset();  // a teleport: new epoch, no finite difference across it
       res.success = true;
       res.message = "robot reset";
     } catch (const std::exception& e) {
@@ -235,6 +246,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
   bool onLoadTerrain(hexapod_msgs::LoadTerrain::Request& req, hexapod_msgs::LoadTerrain::Response& res) {
     try {
       sim_->loadTerrain(loadTerrainFile(req.path));
+      sensors_->reset();
       publishMarkers();
       res.success = true;
       res.message = "loaded terrain '" + sim_->terrain().name + "'";
@@ -252,10 +264,12 @@ class BulletSimNodelet : public nodelet::Nodelet {
     rejected_pub_.publish(m);
   }
 
-  /// Tick k's sensors: /low_state (the controller's input) every tick; /joint_states, /foot_contacts,
-  /// /imu/data, /clock, odometry, TF and the camera at their own rates.
+  /// Tick k's sensors: /low_state (the controller's input) every tick, measured by the SensorModel;
+  /// /joint_states, /imu/data (the same measurements), /ground_truth/foot_contacts, /clock, the
+  /// ground-truth odometry (and TF), and the camera at their own rates.
   void publishState() {
     const SimState& s = sim_->state();
+    const hexapod_description::SensorData m = sensors_->measure(s);
     const ros::Time stamp(s.time);
     if (s.tick % clock_every_ == 0) {
       rosgraph_msgs::Clock clk;
@@ -285,44 +299,38 @@ class BulletSimNodelet : public nodelet::Nodelet {
     hexapod_msgs::LowState& low = *low_ptr;
     low.header.stamp = stamp;
     low.header.frame_id = params_.odom_frame;
-    low.tick = s.tick;
+    low.tick = m.tick;
+    low.epoch = m.epoch;
     sensor_msgs::JointState& js = low.joints;
     js.header.stamp = stamp;
     js.name = sim_->jointNames();
-    js.position.assign(s.q.data(), s.q.data() + s.q.size());
-    js.velocity.assign(s.qd.data(), s.qd.data() + s.qd.size());
-    js.effort.assign(s.tau.data(), s.tau.data() + s.tau.size());
+    js.position.assign(m.q.data(), m.q.data() + m.q.size());
+    js.velocity.assign(m.qd.data(), m.qd.data() + m.qd.size());
+    js.effort.assign(m.tau.data(), m.tau.data() + m.tau.size());
 
     sensor_msgs::Imu& imu = low.imu;
     imu.header.stamp = stamp;
     imu.header.frame_id = params_.base_frame;
-    imu.orientation = tf2::toMsg(s.imu.orientation);
-    Eigen::Vector3d w = s.imu.angular_velocity, a = s.imu.linear_acceleration;
-    if (params_.imu_gyro_noise > 0)
-      for (int k = 0; k < 3; ++k) w[k] += params_.imu_gyro_noise * gauss_(rng_);
-    if (params_.imu_accel_noise > 0)
-      for (int k = 0; k < 3; ++k) a[k] += params_.imu_accel_noise * gauss_(rng_);
-    tf2::toMsg(w, imu.angular_velocity);
-    tf2::toMsg(a, imu.linear_acceleration);
-    for (int k = 0; k < 3; ++k) {
-      imu.orientation_covariance[4 * k] = 1e-9;
-      imu.angular_velocity_covariance[4 * k] = std::max(1e-12, params_.imu_gyro_noise * params_.imu_gyro_noise);
-      imu.linear_acceleration_covariance[4 * k] = std::max(1e-12, params_.imu_accel_noise * params_.imu_accel_noise);
+    const SensorProfile& profile = sensors_->profile();
+    if (profile.imu.provides_orientation) {
+      imu.orientation = tf2::toMsg(s.imu.orientation);
+      for (int k = 0; k < 3; ++k) imu.orientation_covariance[4 * k] = 1e-9;
+    } else {
+      imu.orientation.w = 1.0;  // REP-145: no orientation estimate
+      imu.orientation_covariance[0] = -1.0;
     }
-
-    for (size_t f = 0; f < s.feet.size(); ++f) {
-      hexapod_msgs::FootContact c;
-      c.foot = sim_->footLinks()[f];
-      c.in_contact = s.feet[f].in_contact;
-      c.normal_force = s.feet[f].normal_force;
-      c.point = tf2::toMsg(s.feet[f].point);
-      tf2::toMsg(s.feet[f].normal, c.normal);
-      c.slip_speed = s.feet[f].slip_speed;
-      low.contacts.push_back(c);
+    tf2::toMsg(m.gyro, imu.angular_velocity);
+    tf2::toMsg(m.accel, imu.linear_acceleration);
+    // per-sample white-noise variance (the biases are not in it: the consumer estimates them)
+    const double vg = std::max(1e-12, sensors_->gyroSigma() * sensors_->gyroSigma());
+    const double va = std::max(1e-12, sensors_->accelSigma() * sensors_->accelSigma());
+    for (int k = 0; k < 3; ++k) {
+      imu.angular_velocity_covariance[4 * k] = vg;
+      imu.linear_acceleration_covariance[4 * k] = va;
     }
     low_state_pub_.publish(low_ptr);
 
-    if (od_ptr) {
+    if (od_ptr && tf_) {
       geometry_msgs::TransformStamped tf;
       tf.header = od_ptr->header;
       tf.child_frame_id = params_.base_frame;
@@ -332,11 +340,20 @@ class BulletSimNodelet : public nodelet::Nodelet {
     }
 
     if (s.tick % joint_states_every_ == 0) joint_pub_.publish(boost::make_shared<sensor_msgs::JointState>(js));
-    if (contact_pub_.getNumSubscribers() > 0) {
+    if (contact_pub_.getNumSubscribers() > 0) {  // ground truth, for metrics and tests
       const auto fc = boost::make_shared<hexapod_msgs::FootContactArray>();
       fc->header = low.header;
       fc->tick = low.tick;
-      fc->contacts = low.contacts;
+      for (size_t f = 0; f < s.feet.size(); ++f) {
+        hexapod_msgs::FootContact c;
+        c.foot = sim_->footLinks()[f];
+        c.in_contact = s.feet[f].in_contact;
+        c.normal_force = s.feet[f].normal_force;
+        c.point = tf2::toMsg(s.feet[f].point);
+        tf2::toMsg(s.feet[f].normal, c.normal);
+        c.slip_speed = s.feet[f].slip_speed;
+        fc->contacts.push_back(c);
+      }
       contact_pub_.publish(fc);
     }
     if (s.tick % imu_every_ == 0) imu_pub_.publish(boost::make_shared<sensor_msgs::Imu>(imu));
@@ -425,6 +442,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
   ros_params::NodeParams params_;
   hexapod_description::RobotDescription desc_;
   std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<SensorModel> sensors_;
   std::unique_ptr<DepthCamera> camera_;
   std::map<std::string, int> joint_index_;
   ros::Publisher clock_pub_, low_state_pub_, joint_pub_, contact_pub_, imu_pub_, odom_pub_, cloud_pub_, marker_pub_, rejected_pub_;
@@ -439,8 +457,6 @@ class BulletSimNodelet : public nodelet::Nodelet {
   uint64_t answered_tick_ = 0;
   uint64_t timeouts_ = 0;
   uint64_t bad_messages_ = 0;
-  std::mt19937 rng_{7};
-  std::normal_distribution<double> gauss_{0.0, 1.0};
 };
 
 }  // namespace hexapod_sim

@@ -6,6 +6,7 @@
 #include <hexapod_description/ros/param_reader.h>
 #include <hexapod_description/validation.h>
 #include <hexapod_sim/depth_camera.h>
+#include <hexapod_sim/sensor_model.h>
 #include <hexapod_sim/simulator.h>
 
 #include <ros/node_handle.h>
@@ -36,8 +37,9 @@ struct NodeParams {
   double odom_rate = 200.0;        ///< [Hz] sim time, /ground_truth/odom and TF
   double imu_rate = 1000.0;        ///< [Hz]
   double camera_rate = 30.0;       ///< [Hz]
-  double imu_gyro_noise = 0.0;     ///< [rad/s] standard deviation
-  double imu_accel_noise = 0.0;    ///< [m/s^2]
+  SensorProfile sensors = SensorProfile::realistic();  ///< sensors/profile + sensors/<profile>/... (sim.actuators = its actuators)
+  uint64_t sensor_seed = 1;        ///< sensors/seed: draws the IMU biases and every noise sample
+  bool publish_ground_truth_tf = false;  ///< TF odom -> base_link from the true pose (tests without an estimator)
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
 };
@@ -106,8 +108,36 @@ inline NodeParams load(const ros::NodeHandle& pnh) {
   p.odom_rate = rp::readInRange(pnh, "rates/odom", p.odom_rate, 1.0, 1.0 / s.dt, "Hz");
   p.imu_rate = rp::readInRange(pnh, "rates/imu", p.imu_rate, 1.0, 1.0 / s.dt, "Hz");
   p.camera_rate = rp::readInRange(pnh, "rates/camera", p.camera_rate, 0.1, 200.0, "Hz");
-  p.imu_gyro_noise = rp::readInRange(pnh, "imu/gyro_noise", 0.0, 0.0, 10.0, "rad/s");
-  p.imu_accel_noise = rp::readInRange(pnh, "imu/accel_noise", 0.0, 0.0, 100.0, "m/s^2");
+  p.publish_ground_truth_tf = rp::read(pnh, "publish_ground_truth_tf", false);
+
+  // sensor profile: the named defaults (sensor_model.cpp), each value overridable in sensors/<profile>/
+  const std::string profile = rp::readChoice(pnh, "sensors/profile", "realistic", {"ideal", "realistic"});
+  p.sensors = SensorProfile::byName(profile, rp::fullName(pnh, "sensors/profile"));
+  p.sensor_seed = static_cast<uint64_t>(rp::readInRange(pnh, "sensors/seed", 1, 0, 2000000000));
+  {
+    const std::string b = "sensors/" + profile + "/";
+    SensorProfile& sp = p.sensors;
+    ImuModel& imu = sp.imu;
+    imu.gyro_noise_density = rp::readInRange(pnh, b + "imu/gyro_noise_density", imu.gyro_noise_density, 0.0, 0.1, "rad/s/sqrt(Hz)");
+    imu.accel_noise_density = rp::readInRange(pnh, b + "imu/accel_noise_density", imu.accel_noise_density, 0.0, 1.0, "m/s^2/sqrt(Hz)");
+    imu.gyro_bias_max = rp::readInRange(pnh, b + "imu/gyro_bias_max", imu.gyro_bias_max, 0.0, 0.5, "rad/s");
+    imu.gyro_bias_walk = rp::readInRange(pnh, b + "imu/gyro_bias_walk", imu.gyro_bias_walk, 0.0, 0.1, "rad/s/sqrt(s)");
+    imu.accel_bias_max = rp::readInRange(pnh, b + "imu/accel_bias_max", imu.accel_bias_max, 0.0, 2.0, "m/s^2");
+    imu.accel_bias_walk = rp::readInRange(pnh, b + "imu/accel_bias_walk", imu.accel_bias_walk, 0.0, 1.0, "m/s^2/sqrt(s)");
+    imu.provides_orientation = rp::read(pnh, b + "imu/provides_orientation", imu.provides_orientation);
+    EncoderModel& enc = sp.encoders;
+    enc.bits_per_turn = rp::readInRange(pnh, b + "encoders/bits_per_turn", enc.bits_per_turn, 0, 32);
+    enc.finite_difference_velocity = rp::read(pnh, b + "encoders/finite_difference_velocity", enc.finite_difference_velocity);
+    enc.velocity_window_ticks = rp::readInRange(pnh, b + "encoders/velocity_window_ticks", enc.velocity_window_ticks, 1, 100, "ticks");
+    sp.effort_noise = rp::readInRange(pnh, b + "effort_noise", sp.effort_noise, 0.0, 0.5, "fraction of the effort limit");
+    ActuatorConfig& act = sp.actuators;
+    act.time_constant = rp::readInRange(pnh, b + "actuators/time_constant", act.time_constant, 0.0, 0.1, "s");
+    act.delay_ticks = rp::readInRange(pnh, b + "actuators/delay_ticks", act.delay_ticks, 0, 100, "ticks");
+    act.coulomb_friction = rp::readInRange(pnh, b + "actuators/coulomb_friction", act.coulomb_friction, 0.0, 20.0, "N m");
+    act.viscous_friction = rp::readInRange(pnh, b + "actuators/viscous_friction", act.viscous_friction, 0.0, 20.0, "N m s/rad");
+    sp.validate();
+    s.actuators = act;
+  }
   p.odom_frame = rp::read<std::string>(pnh, "frames/odom", "odom");
   p.base_frame = rp::read<std::string>(pnh, "frames/base", "base_link");
 
