@@ -1,6 +1,8 @@
 // Benchmarks of the simulator core (no ROS): physics step time standing and walking (a scripted
 // tripod leg motion) on each shipped terrain, and depth-camera frame time at three resolutions.
-// Prints `BENCH sim.physics.<terrain>[.walking] median_us= p99_us= rtf=` and
+// Prints `BENCH sim.physics.<terrain>[.walking][.realistic] median_us= p99_us= rtf=` (.realistic: the
+// realistic profile's actuators: torque lag, delay, Coulomb friction constraints), `BENCH sim.sensors.measure
+// median_us= p99_us=` (SensorModel::measure of the realistic profile, 18 joints) and
 // `BENCH sim.camera.<W>x<H>[.bullet] median_ms= p99_ms=`: the production Embree camera (with its sensor
 // model), and `.bullet` the tests' Bullet rayTest oracle (the ray cast alone) that it is chosen over.
 #include "../test/bullet_ray_camera.h"
@@ -8,6 +10,7 @@
 #include <hexapod_description/robot_description.h>
 #include <hexapod_description/statistics.h>
 #include <hexapod_sim/depth_camera.h>
+#include <hexapod_sim/sensor_model.h>
 #include <hexapod_sim/simulator.h>
 
 #include <algorithm>
@@ -30,8 +33,10 @@ std::string path(const std::string& rel) {
   return kDir + "/" + rel;
 }
 
-void physics(const hexapod_description::RobotDescription& desc, const std::string& terrain, bool walking) {
+void physics(const hexapod_description::RobotDescription& desc, const std::string& terrain, bool walking,
+             bool realistic = false) {
   SimConfig cfg;
+  if (realistic) cfg.actuators = SensorProfile::realistic().actuators;
   cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
   cfg.spawn_position.z() = 0.27;
   Simulator sim(desc, loadTerrainFile(path("config/terrains/" + terrain + ".yaml")), cfg);
@@ -61,9 +66,29 @@ void physics(const hexapod_description::RobotDescription& desc, const std::strin
   mean /= n;
   // rtf from the mean step time (what a run achieves, including preemption by other processes) and
   // from the median (the simulator's own cost on a busy shared machine)
-  std::printf("BENCH sim.physics.%s%s median_us=%.1f p99_us=%.1f rtf=%.1f rtf_median=%.1f\n", terrain.c_str(),
-              walking ? ".walking" : "", percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean,
+  std::printf("BENCH sim.physics.%s%s%s median_us=%.1f p99_us=%.1f rtf=%.1f rtf_median=%.1f\n", terrain.c_str(),
+              walking ? ".walking" : "", realistic ? ".realistic" : "", percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean,
               1000.0 / percentile(us, 0.5));
+  std::fflush(stdout);
+}
+
+/// Cost of SensorModel::measure() per tick (realistic profile) on a standing robot's states.
+void sensors(const hexapod_description::RobotDescription& desc) {
+  SimConfig cfg;
+  cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
+  Simulator sim(desc, flatTerrain(), cfg);
+  SensorModel model(SensorProfile::realistic(), sim.jointEffort(), cfg.dt, 1);
+  std::vector<double> us;
+  double sink = 0;
+  for (int k = 0; k < 20000; ++k) {
+    if (k % 100 == 0) sim.step();  // fresh truth now and then; the measurement cost does not depend on it
+    const auto t0 = Clock::now();
+    const auto d = model.measure(sim.state());
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    sink += d.gyro.x();
+  }
+  std::printf("BENCH sim.sensors.measure median_us=%.2f p99_us=%.2f (sink %.1g)\n", percentile(us, 0.5),
+              percentile(us, 0.99), sink * 0);
   std::fflush(stdout);
 }
 
@@ -104,6 +129,9 @@ int main() {
     physics(desc, t, false);
     physics(desc, t, true);
   }
+  physics(desc, "flat", true, true);
+  physics(desc, "strips", true, true);
+  sensors(desc);
   for (auto [w, h] : {std::pair{80, 60}, std::pair{160, 120}, std::pair{320, 240}})
     camera(desc, w, h, false, "strips", 60);
   camera(desc, 160, 120, true, "strips", 10);
