@@ -47,6 +47,7 @@ controller:
   nominal_reach: 0.24       # [m] foot from the hip yaw axis
   stand_up_duration: 2.0    # [s]
   early_touchdown_phase: 0.5
+  touchdown_block_margin: 0.005  # [m] a touchdown also needs the foot held this far above its swing reference
   dls_lambda: 0.02          # [m]
   max_vx: 0.3               # [m/s]
   max_vy: 0.2               # [m/s]

@@ -32,6 +32,7 @@ void Controller::Config::validate() const {
   contact.validate();
   estimator.validate();
   check("plan_deadline", plan_deadline, 0.0, 10.0, "s");
+  check("touchdown_block_margin", touchdown_block_margin, 0.0, 0.2, "m");
   check("elevation_map_timeout", elevation_map_timeout, 1e-3, 3600.0, "s");
   check("stand_up_duration", stand_up_duration, 0.0, 20.0, "s");
   check("stop_delay", stop_delay, 0.0, 5.0, "s");
@@ -351,7 +352,9 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     }
     const bool late = l.mode == LegMode::kSearch ||
                       (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
-    if (late && l.contact) {
+    // the ground holds the foot above where the swing wants it (the reference of the last tick)
+    const bool blocked = l.foot.z() - l.swing_reference.z() >= config_.touchdown_block_margin;
+    if (late && l.contact && blocked) {
       l.mode = LegMode::kStance;
       l.target = l.foot;
     }

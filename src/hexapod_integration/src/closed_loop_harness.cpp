@@ -83,12 +83,6 @@ double legClearance(const hexapod_sim::Simulator& sim, const hexapod_description
   return best;
 }
 
-hexapod_sim::SensorProfile profileNamed(const std::string& name) {
-  if (name == "realistic") return hexapod_sim::SensorProfile::realistic();
-  if (name == "ideal") return hexapod_sim::SensorProfile::ideal();
-  throw std::invalid_argument("Scenario.sensor_profile = '" + name + "': allowed realistic, ideal");
-}
-
 double rollOf(const Eigen::Matrix3d& r) { return std::atan2(r(2, 1), r(2, 2)); }
 double pitchOf(const Eigen::Matrix3d& r) { return std::asin(std::clamp(-r(2, 0), -1.0, 1.0)); }
 double yawOfR(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
@@ -124,8 +118,11 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
   sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
   sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
-  const hexapod_sim::SensorProfile profile = profileNamed(s.sensor_profile);
-  sc.actuators = profile.actuators;
+  const hexapod_sim::SensorProfile profile = hexapod_sim::SensorProfile::byName(s.sensor_profile, "Scenario.sensor_profile");
+  sc.actuators = s.actuator_profile.empty()
+                     ? profile.actuators
+                     : hexapod_sim::SensorProfile::byName(s.actuator_profile, "Scenario.actuator_profile").actuators;
+  if (s.actuators) sc.actuators = *s.actuators;
   hexapod_sim::Simulator sim(robot, terrain, sc);
   hexapod_sim::SensorModel sensors(profile, sim.jointEffort(), sc.dt, s.sensor_seed);
   hexapod_description::SensorData measured = sensors.measure(sim.state());

@@ -64,14 +64,27 @@ int main(int argc, char** argv) {
       else if (k == "impedance_kd") c.impedance.kd.setConstant(v);
       else if (k == "mu") c.cbc.mu = v;
       else if (k == "contact_force_on") c.contact.force_on = v;
+      else if (k == "block_margin") c.touchdown_block_margin = v;
       else if (k == "contact_force_off") c.contact.force_off = v;
       else if (k == "height_time_constant") c.body.height_time_constant = v;
+      else if (k.rfind("act_", 0) == 0) {  // the actuator model: act_tau, act_delay, act_coulomb, act_viscous
+        if (!s.actuators) s.actuators = hexapod_sim::SensorProfile::byName(s.sensor_profile).actuators;
+        if (k == "act_tau") s.actuators->time_constant = v;
+        else if (k == "act_delay") s.actuators->delay_ticks = static_cast<int>(v);
+        else if (k == "act_coulomb") s.actuators->coulomb_friction = v;
+        else if (k == "act_viscous") s.actuators->viscous_friction = v;
+        else {
+          std::fprintf(stderr, "unknown --set field %s\n", k.c_str());
+          return 2;
+        }
+      }
       else {
         std::fprintf(stderr, "unknown --set field %s\n", k.c_str());
         return 2;
       }
     }
     else if (a == "--profile") s.sensor_profile = next();
+    else if (a == "--actuators") s.actuator_profile = next();
     else if (a == "--sensor-seed") s.sensor_seed = std::strtoull(next(), nullptr, 10);
     else if (a == "--trace") trace = next();
     else if (a == "--description-dir") desc_dir = next();
@@ -110,7 +123,10 @@ int main(int argc, char** argv) {
     if (!tr.is_open() || static_cast<long>(std::lround(t * 1000)) % 10) return;
     tr << t << ' ' << st.base_position.transpose() << ' ' << c.bodyTarget().position.transpose() << ' '
        << c.bodyEstimate().position.transpose() << ' ' << static_cast<int>(c.mode());
-    for (const auto& l : c.legs()) tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z();
+    for (int i = 0; i < static_cast<int>(c.legs().size()); ++i) {
+      const auto& l = c.legs()[i];
+      tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z() << ' ' << c.contacts().force(i).z();
+    }
     tr << '\n';
   });
   std::printf("scenario=%s seed=%d fell=%d error='%s' sim_time=%.2f rtf=%.1f dist_x=%.3f dist=%.3f mean_speed=%.4f "

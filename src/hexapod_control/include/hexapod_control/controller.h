@@ -53,6 +53,10 @@ class Controller {
     ContactDetector::Config contact;
     StateEstimator::Config estimator;
     double early_touchdown_phase = 0.5; ///< a swing foot touching down after this phase lands early
+    /// A touchdown needs the foot held at least this far above its swing reference (the ground blocks it) as
+    /// well as the contact force: a free swing tracks its reference closely, so its own inertial loads on the
+    /// joint torques are no touchdown [m].
+    double touchdown_block_margin = 0.005;
     double dls_lambda = 0.02;           ///< damped least squares [m]
     double max_vx = 0.3, max_vy = 0.2, max_yaw_rate = 1.0;  ///< command limits [m/s], [rad/s]
     double stop_delay = 0.2;            ///< zero command this long -> stop walking [s]

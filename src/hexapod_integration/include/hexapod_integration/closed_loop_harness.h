@@ -12,6 +12,7 @@
 #include <hexapod_sim/walk_metrics.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace hexapod_integration {
@@ -30,6 +31,9 @@ struct Scenario {
   bool blind = true;                 ///< no height function (the planner is off)
   bool use_true_heights = false;     ///< give Eq. 3 the true terrain heights (a perfect elevation map)
   std::string sensor_profile = "realistic";  ///< hexapod_sim sensor and actuator profile: realistic | ideal
+  std::string actuator_profile;      ///< the actuators of this profile instead (ablations); empty: sensor_profile's
+  /// Replaces the actuator model altogether when set (tuning and ablations: --set act_*=...).
+  std::optional<hexapod_sim::ActuatorConfig> actuators;
   uint64_t sensor_seed = 1;          ///< noise and bias draws of the sensor model
   Controller::Config controller;
 };

@@ -110,6 +110,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   e.initial_gyro_bias_sigma = num("estimator/initial_gyro_bias_sigma", e.initial_gyro_bias_sigma, 1e-6, 1.0);
   e.initial_accel_bias_sigma = num("estimator/initial_accel_bias_sigma", e.initial_accel_bias_sigma, 1e-6, 10.0);
   c.early_touchdown_phase = num("controller/early_touchdown_phase", c.early_touchdown_phase, 0.0, 1.0);
+  c.touchdown_block_margin = num("controller/touchdown_block_margin", c.touchdown_block_margin, 0.0, 0.2);
   c.dls_lambda = num("controller/dls_lambda", c.dls_lambda, 0.0, 1.0);
   c.max_vx = num("controller/max_vx", c.max_vx, 0.0, 2.0);
   c.max_vy = num("controller/max_vy", c.max_vy, 0.0, 2.0);
