@@ -476,3 +476,53 @@ TEST(Actuators, HexapodStandsOnRealisticActuatorsAsOnIdealOnes) {
   // 0.6 N m of friction against kp = 150: at most 4 mrad of joint error more than the ideal actuators
   EXPECT_LT((sb.state().q - sa.state().q).cwiseAbs().maxCoeff(), 0.6 / 150.0 + 1e-3);
 }
+
+TEST(Actuators, CoulombFrictionNeedsACollisionShapeOnTheMovingLink) {
+  // Bullet solves a joint constraint only in a collider's island: a silent no-op would be worse than an error
+  const std::string urdf = writeTemp(
+      "<robot name='p'><link name='a'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' "
+      "izz='1'/></inertial></link><link name='b'><inertial><mass value='1'/><inertia ixx='0.01' ixy='0' ixz='0' "
+      "iyy='0.01' iyz='0' izz='0.01'/></inertial></link><joint name='j' type='continuous'><parent link='a'/>"
+      "<child link='b'/><axis xyz='0 1 0'/></joint></robot>",
+      ".urdf");
+  ActuatorConfig act;
+  act.coulomb_friction = 0.5;
+  try {
+    Simulator sim(urdf, {}, {}, flatTerrain(-10.0), pendulumConfig(act, false));
+    FAIL() << "expected SimError";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Simulator(urdf, {}, {}, flatTerrain(-10.0), pendulumConfig(ActuatorConfig(), false)));
+}
+
+TEST(SensorModel, DriverVelocityOfASwingingPendulumMatchesTheTruthHalfAWindowAgo) {
+  // the simulator's own joint: the finite difference of the 14-bit angles against SimState::qd
+  ActuatorConfig act;
+  Simulator sim(pendulumUrdf(), {}, {}, flatTerrain(-10.0), pendulumConfig(act, true));
+  sim.resetRobot(sim.spawnPose(), Eigen::VectorXd::Constant(1, 0.6));
+  ASSERT_TRUE(sim.setCommand(effortCommand(0.0)));
+  const SensorProfile p = SensorProfile::realistic();
+  const int N = p.encoders.velocity_window_ticks;
+  SensorModel m(p, sim.jointEffort(), sim.config().dt, 4);
+  std::vector<double> qd_truth;
+  double sq = 0, peak = 0;
+  int count = 0;
+  for (int k = 0; k < 3000; ++k) {
+    sim.step();
+    const auto d = m.measure(sim.state());
+    qd_truth.push_back(sim.state().qd[0]);
+    peak = std::max(peak, std::abs(sim.state().qd[0]));
+    if (k < N + 1) continue;
+    // Bullet integrates semi-implicitly (q[j] = q[j-1] + dt qd[j]): the true slope over [k - N, k] is the
+    // mean of qd[k-N+1..k]; the two rounded angles add at most one encoder step
+    double mean = 0;
+    for (int j = k - N + 1; j <= k; ++j) mean += qd_truth[j];
+    mean /= N;
+    EXPECT_LE(std::abs(d.qd[0] - mean), m.encoderStep() / (N * sim.config().dt) + 1e-6) << k;
+    sq += std::pow(d.qd[0] - mean, 2);
+    ++count;
+  }
+  EXPECT_GT(peak, 1.0);  // it swings
+  EXPECT_LT(std::sqrt(sq / count), 0.5 * m.encoderStep() / (N * sim.config().dt));
+}
