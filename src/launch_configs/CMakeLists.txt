@@ -9,12 +9,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 set(STACK_PACKAGES roscpp std_msgs geometry_msgs hexapod_msgs hexapod_description hexapod_perception hexapod_planner
-    hexapod_control hexapod_sim)
+    hexapod_control hexapod_sim nav_msgs tf2_eigen tf2_ros)
 find_package(catkin REQUIRED COMPONENTS ${STACK_PACKAGES})
-catkin_package(CATKIN_DEPENDS ${STACK_PACKAGES})
+catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS ${STACK_PACKAGES})
 
 find_package(Eigen3 REQUIRED)
-include_directories(${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+# include/launch_configs/estimation_metrics.h: the ROS-free estimator and map error metrics of a run.
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # Drives one walking run and records its ground-truth metrics (hexapod_sim/walk_metrics.h).
 add_executable(walk_experiment src/walk_experiment_node.cpp)
@@ -23,6 +24,7 @@ add_dependencies(walk_experiment ${catkin_EXPORTED_TARGETS})
 install(TARGETS walk_experiment RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/launch_configs/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(PROGRAMS scripts/snapshot.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -33,6 +35,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(launch_configs_walk_metrics_test test/walk_metrics_test.cpp)
   target_link_libraries(launch_configs_walk_metrics_test ${catkin_LIBRARIES} gtest_main)
+  catkin_add_gtest(launch_configs_estimation_metrics_test test/estimation_metrics_test.cpp)
+  target_link_libraries(launch_configs_estimation_metrics_test ${catkin_LIBRARIES} gtest_main)
   add_rostest_gtest(launch_configs_msg_roundtrip_rostest test/msg_roundtrip.test test/msg_roundtrip_rostest.cpp)
   target_link_libraries(launch_configs_msg_roundtrip_rostest ${catkin_LIBRARIES})
   add_dependencies(launch_configs_msg_roundtrip_rostest ${catkin_EXPORTED_TARGETS})

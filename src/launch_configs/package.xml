@@ -19,6 +19,7 @@
   <depend>hexapod_sim</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>tf2_eigen</depend>
+  <depend>tf2_ros</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

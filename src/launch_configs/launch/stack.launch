@@ -1,9 +1,16 @@
 <launch>
   <!-- The full stack on the simulator: bullet_sim, robot_state_publisher, the controller, and (unless
        blind) perception + the foothold planner, all nodelets in one manager (the simulator's /low_state,
-       /joint_command and depth cloud pass between them as pointers). -->
+       /joint_command and depth cloud pass between them as pointers).
+       The robot runs on what it senses: the controller's state estimator publishes TF odom -> base_link and
+       /odometry, which the controller, perception and the planner use; the simulator's truth stays on
+       /ground_truth/* (odom, foot_contacts) for metrics and tests, and is not on TF. -->
   <arg name="terrain" default="$(find hexapod_sim)/config/terrains/strips.yaml"/>  <!-- a terrain file -->
   <arg name="blind" default="false"/>          <!-- true: planner off, the controller walks on Eq. 3 footholds -->
+  <!-- the simulator's sensor and actuator model (bullet_sim ~sensors/profile, hexapod_sim/config/sim.yaml):
+       realistic (IMU noise and bias, quantised encoders, torque noise, actuator lag and friction) or ideal
+       (exact sensors and actuators, for regression tests) -->
+  <arg name="sensor_profile" default="realistic"/>
   <arg name="perception" default="$(eval not arg('blind'))"/>
   <arg name="lockstep" default="true"/>
   <!-- lockstep: at most this many times real time (0: as fast as the controller answers). Perception and the
@@ -28,6 +35,8 @@
     <arg name="camera" value="$(arg camera)"/>
     <arg name="manager" value="$(arg manager)"/>
   </include>
+  <!-- after sim.launch's rosparam load of sim.yaml, so that it overrides the file's default -->
+  <param name="bullet_sim/sensors/profile" value="$(arg sensor_profile)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <param name="publish_frequency" value="50"/>
   </node>

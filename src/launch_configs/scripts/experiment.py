@@ -2,8 +2,12 @@
 """The paper's experiment (Section 6, Table 1) on the simulator: blind versus foothold-optimised walking
 over the irregular strips course, over several terrain seeds, with ground-truth slips, edge touchdowns,
 roll/pitch variance and falls from hexapod_sim/walk_metrics.h (recorded by the walk_experiment node).
+The robot walks on its estimated state (the controller's estimator on TF and /odometry), both modes; each
+run also records the estimator's error against truth and the elevation map's error
+(launch_configs/estimation_metrics.h). `--profile` selects the simulator's sensor model.
 
   experiment.py --seeds 10 --out build/experiment           # Table 1 (both modes, 10 seeds each)
+  experiment.py --profile ideal --out build/experiment_ideal   # the same with exact sensors and actuators
   experiment.py --demo --out build/demo                     # the README demo: one optimised run with
                                                             # rviz snapshots under Xvfb, one blind run
 
@@ -25,6 +29,10 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 WS = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 MODES = {"blind": {"blind": "true"}, "optimised": {"blind": "false"}}
+PROFILES = ("realistic", "ideal")
+# estimator and map columns of a run's JSON (walk_experiment), summarised as medians over the runs
+ESTIMATION_KEYS = ("estimator_pos_drift_m", "estimator_pos_drift_pct", "estimator_yaw_drift_deg",
+                   "estimator_rp_rms_deg", "estimator_vel_rms", "estimator_z_err_m", "map_rmse_m")
 
 
 def free_port():
@@ -91,7 +99,8 @@ def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1")
     xvfb = None
     launch_args = [f"terrain:={terrain}", f"output:={result}", f"label:={label}", f"speed:={args.speed}",
-                   f"distance:={args.distance}", f"timeout:={args.sim_timeout}"]
+                   f"distance:={args.distance}", f"timeout:={args.sim_timeout}",
+                   f"sensor_profile:={args.profile}"]
     launch_args += [f"{k}:={v}" for k, v in MODES[mode].items()]
     if args.max_rtf is not None:
         launch_args.append(f"max_real_time_factor:={args.max_rtf}")
@@ -142,10 +151,26 @@ def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
     with open(result) as f:
         r = json.load(f)
     r.update(mode=mode, seed=seed, wall_time=wall)
+    r.setdefault("sensor_profile", args.profile)
     print(f"[experiment] {label}: {r['result']}, {r['slips']} slips, {r['edge_touchdowns']}/{r['touchdowns']} "
           f"edge touchdowns, {r['distance']:.2f} m, roll var {r['roll_variance']:.2e}, "
-          f"pitch var {r['pitch_variance']:.2e} ({wall:.0f} s wall)", flush=True)
+          f"pitch var {r['pitch_variance']:.2e}, estimator drift {fmt(r.get('estimator_pos_drift_m'), '.3f')} m "
+          f"yaw {fmt(r.get('estimator_yaw_drift_deg'), '.2f')} deg, map RMSE {fmt(r.get('map_rmse_m'), '.4f')} m "
+          f"({wall:.0f} s wall)", flush=True)
     return r
+
+
+def fmt(v, spec):
+    """v formatted with spec, or 'n/a' when missing (null in the JSON: no estimate or no map)."""
+    return "n/a" if v is None else format(v, spec)
+
+
+def median(values):
+    vs = sorted(v for v in values if v is not None)
+    if not vs:
+        return None
+    m = len(vs) // 2
+    return vs[m] if len(vs) % 2 else 0.5 * (vs[m - 1] + vs[m])
 
 
 def summarise(runs):
@@ -167,31 +192,60 @@ def summarise(runs):
             "roll_variance": sum(r["roll_variance"] for r in ok) / n,
             "pitch_variance": sum(r["pitch_variance"] for r in ok) / n,
             "mean_speed": sum(r["mean_speed"] for r in ok) / n,
+            "sensor_profile": ",".join(sorted({r.get("sensor_profile", "unknown") for r in ok})) or None,
         }
+        for key in ESTIMATION_KEYS:  # medians over the runs (seeds)
+            rows[mode][key + "_median"] = median(r.get(key) for r in ok)
+        rows[mode]["estimator_pos_drift_m_max"] = max(
+            (r["estimator_pos_drift_m"] for r in ok if r.get("estimator_pos_drift_m") is not None), default=None)
+    if "blind" in rows and "optimised" in rows:
+        b, o = rows["blind"], rows["optimised"]
+        # the paper's Table 1: optimised / blind = 2 / 47 slips, 2.72 / 5.71 roll and 3.21 / 5.40 pitch variance
+        rows["optimised"]["slip_reduction_pct"] = 100.0 * (1 - o["slips"] / b["slips"]) if b["slips"] else None
+        rows["optimised"]["roll_variance_ratio_pct"] = (100.0 * o["roll_variance"] / b["roll_variance"]
+                                                         if b["roll_variance"] else None)
+        rows["optimised"]["pitch_variance_ratio_pct"] = (100.0 * o["pitch_variance"] / b["pitch_variance"]
+                                                          if b["pitch_variance"] else None)
     return rows
 
 
 def write_report(path, rows, runs, args, extra=""):
     lines = ["# Experiment report: blind vs foothold-optimised walking (paper Table 1)", "",
              f"Terrain: `{args.terrain}`, seeds {args.first_seed}..{args.first_seed + args.seeds - 1}, "
-             f"speed {args.speed} m/s, distance {args.distance} m. Metrics: hexapod_sim/walk_metrics.h "
-             "(docs/experiment.md).", "",
-             "| mode | runs | completed | falls | slips | edge touchdowns | roll var (1e-4 rad²) | pitch var (1e-4 rad²) | mean speed (m/s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             f"speed {args.speed} m/s, distance {args.distance} m, sensor profile `{args.profile}`; the robot "
+             "walks on its state estimate in both modes. Metrics: hexapod_sim/walk_metrics.h, estimator and map "
+             "errors: launch_configs/estimation_metrics.h (docs/experiment.md).", "",
+             "| mode | runs | completed | falls | slips | edge touchdowns | roll var (1e-4 rad²) | pitch var (1e-4 rad²) "
+             "| mean speed (m/s) | est. drift (% of distance) | est. yaw drift (°) | map RMSE (cm) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for mode, r in rows.items():
+        map_cm = r["map_rmse_m_median"]
         lines.append(f"| {mode} | {r['runs']} | {r['completed']} | {r['falls']} | {r['slips']} | "
                      f"{r['edge_touchdowns']}/{r['touchdowns']} | {r['roll_variance'] * 1e4:.2f} | "
-                     f"{r['pitch_variance'] * 1e4:.2f} | {r['mean_speed']:.3f} |")
-    lines += ["", "Paper (10 runs each, real robot): blind 47 slips, roll 5.71, pitch 5.40; optimised 2 slips, "
-              "roll 2.72, pitch 3.21 (1e-4 rad²).", "", "## Runs", "",
-              "| run | result | slips | edge touchdowns | distance (m) | roll var | pitch var | wall (s) |",
-              "|---|---|---|---|---|---|---|---|"]
+                     f"{r['pitch_variance'] * 1e4:.2f} | {r['mean_speed']:.3f} | "
+                     f"{fmt(r['estimator_pos_drift_pct_median'], '.2f')} | {fmt(r['estimator_yaw_drift_deg_median'], '.2f')} | "
+                     f"{fmt(None if map_cm is None else map_cm * 100, '.2f')} |")
+    lines += ["", "Estimator and map columns: medians over the runs. Paper (10 runs each, real robot): blind 47 slips, "
+              "roll 5.71, pitch 5.40; optimised 2 slips, roll 2.72, pitch 3.21 (1e-4 rad²)."]
+    o = rows.get("optimised", {})
+    if o.get("roll_variance_ratio_pct") is not None:
+        lines += ["", f"Optimised / blind: slips {fmt(o.get('slip_reduction_pct'), '.0f')} % fewer (paper 96 %), "
+                  f"roll variance {o['roll_variance_ratio_pct']:.0f} % (paper 48 %), "
+                  f"pitch variance {fmt(o.get('pitch_variance_ratio_pct'), '.0f')} % (paper 59 %)."]
+    lines += ["", "## Runs", "",
+              "| run | result | slips | edge touchdowns | distance (m) | roll var | pitch var | est. drift (m) "
+              "| est. yaw drift (°) | est. roll/pitch RMS (°) | est. velocity RMS (m/s) | map RMSE (cm) | wall (s) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         if "slips" in r:
+            m = r.get("map_rmse_m")
             lines.append(f"| {r['label']} | {r['result']} | {r['slips']} | {r['edge_touchdowns']}/{r['touchdowns']} | "
-                         f"{r['distance']:.2f} | {r['roll_variance']:.2e} | {r['pitch_variance']:.2e} | {r['wall_time']:.0f} |")
+                         f"{r['distance']:.2f} | {r['roll_variance']:.2e} | {r['pitch_variance']:.2e} | "
+                         f"{fmt(r.get('estimator_pos_drift_m'), '.3f')} | {fmt(r.get('estimator_yaw_drift_deg'), '.2f')} | "
+                         f"{fmt(r.get('estimator_rp_rms_deg'), '.2f')} | {fmt(r.get('estimator_vel_rms'), '.3f')} | "
+                         f"{fmt(None if m is None else m * 100, '.2f')} | {r['wall_time']:.0f} |")
         else:
-            lines.append(f"| {r['label']} | {r['result']} (log: {r['log']}) | | | | | | {r['wall_time']:.0f} |")
+            lines.append(f"| {r['label']} | {r['result']} (log: {r['log']}) | | | | | | | | | | | {r['wall_time']:.0f} |")
     if extra:
         lines += ["", extra]
     with open(path, "w") as f:
@@ -205,6 +259,9 @@ def main():
     p.add_argument("--seeds", type=int, default=10)
     p.add_argument("--first-seed", type=int, default=1)
     p.add_argument("--modes", default="blind,optimised")
+    p.add_argument("--profile", choices=PROFILES, default="realistic",
+                   help="the simulator's sensor and actuator model (bullet_sim sensors/profile): realistic "
+                        "(default) or ideal (exact sensors and actuators)")
     p.add_argument("--speed", type=float, default=0.15)
     p.add_argument("--distance", type=float, default=None,
                    help="walking distance [m] (default 4.5: the whole strips course; 2.4 with --demo)")
@@ -244,7 +301,7 @@ def main():
         extra = ""
     rows = summarise(runs)
     with open(os.path.join(args.out, "results.json"), "w") as f:
-        json.dump({"summary": rows, "runs": runs}, f, indent=2)
+        json.dump({"sensor_profile": args.profile, "summary": rows, "runs": runs}, f, indent=2)
     write_report(os.path.join(args.out, "report.md"), rows, runs, args, extra)
     failed = any("slips" not in r for r in runs)
     print(f"[experiment] report: {os.path.join(args.out, 'report.md')}")

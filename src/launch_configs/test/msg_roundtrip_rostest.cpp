@@ -97,20 +97,14 @@ TEST(MsgRoundTrip, LowState) {
   }
   m.imu.header.stamp = m.header.stamp;
   m.imu.header.frame_id = "base_link";
-  m.imu.orientation.x = 0.1;
-  m.imu.orientation.w = std::sqrt(1 - 0.01);
+  m.epoch = 2;
+  // A real IMU without an orientation estimate (REP-145): orientation zero, covariance[0] = -1.
+  m.imu.orientation.w = 0.0;
+  m.imu.orientation_covariance[0] = -1.0;
   m.imu.angular_velocity.z = 0.3;
+  m.imu.angular_velocity_covariance[0] = 1e-7;
   m.imu.linear_acceleration.z = 9.81;
-  m.imu.orientation_covariance[0] = 1e-9;
-  for (int i = 0; i < 6; ++i) {
-    hexapod_msgs::FootContact c;
-    c.foot = "leg" + std::to_string(i);
-    c.in_contact = i % 3 != 0;
-    c.normal_force = 40.0 * i;
-    c.point = point(0.3 * i, 0.1, 0.0);
-    c.normal.z = 1.0;
-    m.contacts.push_back(c);
-  }
+  m.imu.linear_acceleration_covariance[8] = 3e-5;
   roundTrip(m, "rt/low_state");
 }
 

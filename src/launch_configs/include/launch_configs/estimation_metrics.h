@@ -1,0 +1,241 @@
+/**
+ * @file estimation_metrics.h
+ * @brief ROS-free metrics of a walk on the estimated state (header-only), used by the walk_experiment node:
+ *        - StampPairer: pairs the estimate (/odometry) with the truth (/ground_truth/odom) by nearest stamp;
+ *        - EstimatorErrorMetrics: the estimator's error against truth over a walk (end-of-walk drift, RMS
+ *          roll/pitch and velocity errors);
+ *        - accumulateMapError: the elevation map's height error against the true terrain, with the
+ *          estimate's error at the map's stamp compensated (the map is robot-centric: the drift of the
+ *          estimate's odom frame moves the map with it and is harmless to the robot).
+ *
+ * Frames: the estimate lives in its own odom frame, which starts at the robot's start pose; the truth lives
+ * in the simulator's world frame. Both start together, so estimate minus truth is the estimator's error.
+ */
+#pragma once
+
+#include <hexapod_description/grid.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <utility>
+
+namespace launch_configs {
+
+/// Angle wrapped into (-pi, pi].
+inline double wrapAngle(double a) {
+  a = std::fmod(a + M_PI, 2.0 * M_PI);
+  if (a <= 0.0) a += 2.0 * M_PI;
+  return a - M_PI;
+}
+
+/// Roll, pitch, yaw (ZYX Euler angles, R = Rz(yaw) Ry(pitch) Rx(roll)) of q [rad].
+inline Eigen::Vector3d rollPitchYaw(const Eigen::Quaterniond& q_in) {
+  const Eigen::Matrix3d R = q_in.normalized().toRotationMatrix();
+  const double pitch = std::asin(std::max(-1.0, std::min(1.0, -R(2, 0))));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return {roll, pitch, yaw};
+}
+
+/// The body's state at one stamp, in one frame (the estimate's odom, or the truth's world).
+struct BodyState {
+  double stamp = 0.0;                                          ///< [s]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();          ///< base_link origin [m]
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          ///< base_link velocity in the frame (not body) [m/s]
+};
+
+/// An estimate and the truth of (nearly) the same stamp.
+struct StatePair {
+  BodyState estimate;
+  BodyState truth;
+};
+
+/**
+ * @brief Pairs two streams of BodyState by stamp: each truth sample is paired with the estimate of the
+ *        nearest stamp if that is within `tolerance`, as soon as an estimate at or after its stamp has
+ *        arrived (so no nearer one can come); otherwise it is dropped and counted as unpaired. Either stream
+ *        may arrive first; a sample older than its stream's newest is ignored.
+ */
+class StampPairer {
+ public:
+  /// @param tolerance largest stamp difference of a pair [s]; @param max_queue samples held per stream
+  explicit StampPairer(double tolerance = 0.005, std::size_t max_queue = 10000)
+      : tolerance_(tolerance), max_queue_(max_queue) {}
+
+  /// Adds one sample; every pair it completes is passed to `out`.
+  void addEstimate(const BodyState& s, const std::function<void(const StatePair&)>& out) {
+    if (!estimates_.empty() && s.stamp < estimates_.back().stamp) return;  // out of order: ignored
+    estimates_.push_back(s);
+    pairUp(out);
+  }
+  void addTruth(const BodyState& s, const std::function<void(const StatePair&)>& out) {
+    if (!truths_.empty() && s.stamp < truths_.back().stamp) return;
+    truths_.push_back(s);
+    pairUp(out);
+  }
+  std::uint64_t paired() const { return paired_; }
+  std::uint64_t unpaired() const { return unpaired_; }  ///< truth samples without an estimate within tolerance
+
+ private:
+  void pairUp(const std::function<void(const StatePair&)>& out) {
+    while (!truths_.empty() && !estimates_.empty()) {
+      const BodyState& t = truths_.front();
+      if (estimates_.back().stamp < t.stamp) break;  // a later estimate may still be nearer: wait
+      // keep one estimate at or before t (the candidate from below); the next one is at or after t
+      while (estimates_.size() > 1 && estimates_[1].stamp <= t.stamp) estimates_.pop_front();
+      const BodyState* e = &estimates_[0];
+      if (estimates_.size() > 1 && std::abs(estimates_[1].stamp - t.stamp) < std::abs(e->stamp - t.stamp))
+        e = &estimates_[1];
+      if (std::abs(e->stamp - t.stamp) <= tolerance_) {
+        out(StatePair{*e, t});
+        ++paired_;
+      } else {
+        ++unpaired_;  // no estimate within tolerance of this stamp
+      }
+      truths_.pop_front();
+    }
+    // bound the memory when one stream stops
+    while (truths_.size() > max_queue_) truths_.pop_front(), ++unpaired_;
+    while (estimates_.size() > max_queue_) estimates_.pop_front();
+  }
+
+  double tolerance_;
+  std::size_t max_queue_;
+  std::deque<BodyState> estimates_, truths_;
+  std::uint64_t paired_ = 0, unpaired_ = 0;
+};
+
+/// The estimator's error against truth over the samples added (the walk).
+class EstimatorErrorMetrics {
+ public:
+  struct Totals {
+    std::uint64_t samples = 0;
+    double pos_drift_m = std::numeric_limits<double>::quiet_NaN();      ///< horizontal |p_est - p_true|, last sample
+    double yaw_drift_deg = std::numeric_limits<double>::quiet_NaN();    ///< |yaw_est - yaw_true|, last sample
+    double z_err_m = std::numeric_limits<double>::quiet_NaN();          ///< |z_est - z_true|, last sample
+    double roll_rms_deg = std::numeric_limits<double>::quiet_NaN();     ///< RMS of roll_est - roll_true
+    double pitch_rms_deg = std::numeric_limits<double>::quiet_NaN();    ///< RMS of pitch_est - pitch_true
+    double rp_rms_deg = std::numeric_limits<double>::quiet_NaN();       ///< RMS over roll and pitch errors together
+    double vel_rms = std::numeric_limits<double>::quiet_NaN();          ///< RMS of |v_est - v_true| [m/s]
+    double pos_max_m = std::numeric_limits<double>::quiet_NaN();        ///< max horizontal error over the samples
+  };
+
+  void add(const StatePair& s) {
+    const Eigen::Vector3d rpy_e = rollPitchYaw(s.estimate.orientation);
+    const Eigen::Vector3d rpy_t = rollPitchYaw(s.truth.orientation);
+    const double er = wrapAngle(rpy_e.x() - rpy_t.x()), ep = wrapAngle(rpy_e.y() - rpy_t.y());
+    const Eigen::Vector3d dp = s.estimate.position - s.truth.position;
+    roll_sq_ += er * er;
+    pitch_sq_ += ep * ep;
+    vel_sq_ += (s.estimate.velocity - s.truth.velocity).squaredNorm();
+    ++n_;
+    last_ = s;
+    pos_max_ = std::max(pos_max_, dp.head<2>().norm());
+  }
+
+  Totals totals() const {
+    Totals t;
+    t.samples = n_;
+    if (n_ == 0) return t;
+    const double rad2deg = 180.0 / M_PI;
+    const Eigen::Vector3d dp = last_.estimate.position - last_.truth.position;
+    t.pos_drift_m = dp.head<2>().norm();
+    t.z_err_m = std::abs(dp.z());
+    t.yaw_drift_deg =
+        std::abs(wrapAngle(rollPitchYaw(last_.estimate.orientation).z() - rollPitchYaw(last_.truth.orientation).z())) *
+        rad2deg;
+    t.roll_rms_deg = std::sqrt(roll_sq_ / n_) * rad2deg;
+    t.pitch_rms_deg = std::sqrt(pitch_sq_ / n_) * rad2deg;
+    t.rp_rms_deg = std::sqrt((roll_sq_ + pitch_sq_) / (2.0 * n_)) * rad2deg;
+    t.vel_rms = std::sqrt(vel_sq_ / n_);
+    t.pos_max_m = pos_max_;
+    return t;
+  }
+
+ private:
+  std::uint64_t n_ = 0;
+  double roll_sq_ = 0, pitch_sq_ = 0, vel_sq_ = 0, pos_max_ = 0;
+  StatePair last_;
+};
+
+/// Which cells of a map accumulateMapError compares.
+struct MapErrorOptions {
+  double footprint_half_x = 0.5;  ///< cells within this distance of the body along its heading [m]
+  double footprint_half_y = 0.4;  ///< ... and across it [m]
+  double edge_tolerance = 0.01;   ///< a cell is near an edge (skipped) if the true height within one cell
+                                  ///< (3x3 neighbourhood at the cell spacing) differs from its own by more [m]
+};
+
+/// Sum of squared height errors over the compared cells (add maps together, then take rmse()).
+struct MapErrorStats {
+  double sum_sq = 0.0;
+  double sum = 0.0;
+  std::uint64_t cells = 0;
+  std::uint64_t maps = 0;
+  double rmse() const { return cells ? std::sqrt(sum_sq / cells) : std::numeric_limits<double>::quiet_NaN(); }
+  double bias() const { return cells ? sum / cells : std::numeric_limits<double>::quiet_NaN(); }  ///< mean map - truth
+};
+
+/**
+ * @brief Adds the height errors of `map`'s known cells to `stats`.
+ *
+ * The map is in the estimate's odom frame, built while the robot was at `estimate` (its pose at the map's
+ * stamp), whose truth is `truth`. A cell centre c (with its height h) is carried into the truth frame by the
+ * rigid motion that takes the estimated body pose onto the true one, translation and yaw only:
+ *   c_true = p_true + Rz(yaw_true) Rz(yaw_est)^T (c - p_est),  h_true_frame = h + (z_true - z_est),
+ * so the unobservable drift of the estimate (position, yaw) is compensated while a roll/pitch error, which
+ * tilts the map, counts. Compared are the known cells within the footprint rectangle (body heading axes,
+ * around p_est) whose true neighbourhood is flat within options.edge_tolerance; NaN truth heights are skipped.
+ * @param truth_height true terrain height [m] at a truth-frame (x, y)
+ */
+inline void accumulateMapError(const hexapod_description::TerrainGrid& map, const BodyState& estimate,
+                               const BodyState& truth, const std::function<double(double, double)>& truth_height,
+                               const MapErrorOptions& options, MapErrorStats& stats) {
+  const double yaw_e = rollPitchYaw(estimate.orientation).z();
+  const double yaw_t = rollPitchYaw(truth.orientation).z();
+  const Eigen::Rotation2Dd heading_e(yaw_e);
+  const Eigen::Rotation2Dd est_to_true(yaw_t - yaw_e);
+  const Eigen::Vector2d pe = estimate.position.head<2>(), pt = truth.position.head<2>();
+  const double dz = truth.position.z() - estimate.position.z();
+  const hexapod_description::GridGeometry& g = map.geometry;
+  if (map.elevation.size() < g.size()) return;
+  const double res = g.resolution;
+  const Eigen::Vector2d step_i = est_to_true * Eigen::Vector2d(res, 0.0);  // grid axes in the truth frame
+  const Eigen::Vector2d step_j = est_to_true * Eigen::Vector2d(0.0, res);
+  ++stats.maps;
+  for (int i = 0; i < g.rows; ++i) {
+    for (int j = 0; j < g.cols; ++j) {
+      const float h = map.elevation[g.index(i, j)];
+      if (!std::isfinite(h)) continue;
+      const Eigen::Vector2d c = g.cellCenter(i, j);
+      const Eigen::Vector2d body = heading_e.inverse() * (c - pe);
+      if (std::abs(body.x()) >= options.footprint_half_x || std::abs(body.y()) >= options.footprint_half_y) continue;
+      const Eigen::Vector2d ct = pt + est_to_true * (c - pe);
+      const double ht = truth_height(ct.x(), ct.y());
+      if (!std::isfinite(ht)) continue;
+      bool flat = true;
+      for (int di = -1; di <= 1 && flat; ++di) {
+        for (int dj = -1; dj <= 1 && flat; ++dj) {
+          if (di == 0 && dj == 0) continue;
+          const Eigen::Vector2d q = ct + di * step_i + dj * step_j;
+          const double hn = truth_height(q.x(), q.y());
+          flat = std::isfinite(hn) && std::abs(hn - ht) <= options.edge_tolerance;
+        }
+      }
+      if (!flat) continue;
+      const double e = (h + dz) - ht;
+      stats.sum_sq += e * e;
+      stats.sum += e;
+      ++stats.cells;
+    }
+  }
+}
+
+}  // namespace launch_configs
