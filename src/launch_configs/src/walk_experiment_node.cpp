@@ -51,6 +51,7 @@ class WalkExperiment {
     // the simulator's sensors/profile as launched (recorded only; "unknown" when the launch does not say)
     sensor_profile_ = hexapod_description::ros_params::readChoice(pnh, "sensor_profile", "unknown",
                                                                   {"realistic", "ideal", "unknown"});
+    pairer_ = launch_configs::StampPairer(readInRange(pnh, "pair_tolerance", 0.005, 0.0, 0.1, "s"));  // estimate ~ truth
     map_every_ = readInRange(pnh, "map_every", 5, 1, 1000, "maps");   // compare every n-th elevation map
     map_options_.footprint_half_x = readInRange(pnh, "map_footprint_half_x", 0.5, 0.05, 2.0, "m");
     map_options_.footprint_half_y = readInRange(pnh, "map_footprint_half_y", 0.4, 0.05, 2.0, "m");
@@ -132,7 +133,7 @@ class WalkExperiment {
       const launch_configs::StatePair* best = nullptr;
       for (const auto& p : pairs_)
         if (!best || std::abs(p.truth.stamp - pm.stamp) < std::abs(best->truth.stamp - pm.stamp)) best = &p;
-      if (best && std::abs(best->truth.stamp - pm.stamp) <= 0.005) {
+      if (best && std::abs(best->truth.stamp - pm.stamp) <= 0.005 + 1e-9) {
         const auto height = [this](double x, double y) { return hexapod_sim::terrainHeightAt(*terrain_, x, y); };
         launch_configs::accumulateMapError(pm.grid, best->estimate, best->truth, height, map_options_, map_error_);
       } else {
@@ -268,6 +269,7 @@ class WalkExperiment {
         {"estimator_samples", est.samples},
         {"estimator_messages", estimates_},
         {"estimator_unpaired", pairer_.unpaired()},
+        {"estimator_pair_dt_max_ms", 1e3 * pairer_.maxStampDifference()},
         // the elevation map against the true terrain, the estimate's error compensated
         {"map_rmse_m", map_error_.rmse()},
         {"map_bias_m", map_error_.bias()},

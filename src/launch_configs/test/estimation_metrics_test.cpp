@@ -198,4 +198,5 @@ TEST(StampPairer, PairsNearestWithinToleranceInEitherOrder) {
   EXPECT_EQ(got.size(), 3u);
   EXPECT_EQ(p.unpaired(), 1u);
   EXPECT_EQ(p.paired(), 3u);
+  EXPECT_NEAR(p.maxStampDifference(), 0.001, 1e-9);  // the pair (1.005, 1.006)
 }

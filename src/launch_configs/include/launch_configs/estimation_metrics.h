@@ -82,6 +82,7 @@ class StampPairer {
   }
   std::uint64_t paired() const { return paired_; }
   std::uint64_t unpaired() const { return unpaired_; }  ///< truth samples without an estimate within tolerance
+  double maxStampDifference() const { return max_dt_; }  ///< largest |stamp difference| of a pair [s]
 
  private:
   void pairUp(const std::function<void(const StatePair&)>& out) {
@@ -93,9 +94,11 @@ class StampPairer {
       const BodyState* e = &estimates_[0];
       if (estimates_.size() > 1 && std::abs(estimates_[1].stamp - t.stamp) < std::abs(e->stamp - t.stamp))
         e = &estimates_[1];
-      if (std::abs(e->stamp - t.stamp) <= tolerance_) {
+      const double dt = std::abs(e->stamp - t.stamp);
+      if (dt <= tolerance_ + 1e-9) {  // 1 ns: stamps that are whole ticks apart but read as doubles
         out(StatePair{*e, t});
         ++paired_;
+        max_dt_ = std::max(max_dt_, dt);
       } else {
         ++unpaired_;  // no estimate within tolerance of this stamp
       }
@@ -110,6 +113,7 @@ class StampPairer {
   std::size_t max_queue_;
   std::deque<BodyState> estimates_, truths_;
   std::uint64_t paired_ = 0, unpaired_ = 0;
+  double max_dt_ = 0.0;
 };
 
 /// The estimator's error against truth over the samples added (the walk).
