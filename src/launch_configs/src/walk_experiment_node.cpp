@@ -56,6 +56,7 @@ class WalkExperiment {
     map_options_.footprint_half_x = readInRange(pnh, "map_footprint_half_x", 0.5, 0.05, 2.0, "m");
     map_options_.footprint_half_y = readInRange(pnh, "map_footprint_half_y", 0.4, 0.05, 2.0, "m");
     map_options_.edge_tolerance = readInRange(pnh, "map_edge_tolerance", 0.01, 0.001, 0.2, "m");
+    map_options_.edge_threshold = readInRange(pnh, "map_edge_threshold", 0.06, 0.005, 1.0, "m");
     label_ = read<std::string>(pnh, "label", "");
     const std::string terrain_path = read<std::string>(pnh, "terrain", "");
     if (!terrain_path.empty()) terrain_ = std::make_unique<hexapod_sim::Terrain>(hexapod_sim::loadTerrainFile(terrain_path));
@@ -276,6 +277,9 @@ class WalkExperiment {
         {"map_cells", map_error_.cells},
         {"maps_compared", map_error_.maps},
         {"maps_unpaired", maps_unpaired_},
+        {"map_edge_recall", map_error_.edgeRecall()},        // true edges found within 1 cell
+        {"map_edge_precision", map_error_.edgePrecision()},  // detected edges within 1 cell of a true edge
+        {"map_true_edges", map_error_.true_edges},
         {"contact_msgs_dropped", contact_msgs_dropped_},
     };
     std::ofstream(output_) << report.dump(2) << "\n";

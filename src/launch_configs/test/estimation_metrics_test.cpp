@@ -6,6 +6,7 @@
 #include <hexapod_sim/terrain.h>
 #include <launch_configs/estimation_metrics.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -108,6 +109,60 @@ TEST(MapError, StripEdgesAreSkippedAndTheStripIsCompared) {
   MapErrorStats s2;
   accumulateMapError(low, pose, pose, truth, MapErrorOptions{}, s2);
   EXPECT_NEAR(s2.rmse(), 0.01 * std::sqrt(8.0 / 46.0), 1e-6);
+}
+
+namespace {
+// The map's edge layer as the span of its own 3x3 elevation neighbourhood, moved `shift` rows along +x.
+void setEdgesFromElevation(TerrainGrid& map, int shift) {
+  const auto& g = map.geometry;
+  map.edge.assign(g.size(), 0.0f);
+  for (int i = 1; i + 1 < g.rows; ++i)
+    for (int j = 1; j + 1 < g.cols; ++j) {
+      float lo = 1e9f, hi = -1e9f;
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          lo = std::min(lo, map.elevation[g.index(i + di, j + dj)]);
+          hi = std::max(hi, map.elevation[g.index(i + di, j + dj)]);
+        }
+      if (g.inside(i + shift, j)) map.edge[g.index(i + shift, j)] = hi - lo;
+    }
+}
+}  // namespace
+
+TEST(MapError, EdgesFoundWithinOneCell) {
+  const hexapod_sim::Terrain strip = stripTerrain();
+  const auto truth = [&](double x, double y) { return hexapod_sim::terrainHeightAt(strip, x, y); };
+  const BodyState pose = body(0.8, 0.0, 0.35, 0.0);
+  TerrainGrid map = makeMap(1.1, 0.0, truth);
+  // true edge rows (3x3 span 0.1 m >= 0.06): centres 0.89, 0.91, 1.09, 1.11, 40 cells each
+  setEdgesFromElevation(map, 0);
+  MapErrorStats exact;
+  accumulateMapError(map, pose, pose, truth, MapErrorOptions{}, exact);
+  EXPECT_EQ(exact.true_edges, 4u * 40u);
+  EXPECT_EQ(exact.edges_found, exact.true_edges);
+  EXPECT_EQ(exact.edges_detected, 4u * 40u);
+  EXPECT_DOUBLE_EQ(exact.edgeRecall(), 1.0);
+  EXPECT_DOUBLE_EQ(exact.edgePrecision(), 1.0);
+
+  setEdgesFromElevation(map, 1);  // one cell off: still found, still right
+  MapErrorStats one;
+  accumulateMapError(map, pose, pose, truth, MapErrorOptions{}, one);
+  EXPECT_DOUBLE_EQ(one.edgeRecall(), 1.0);
+  EXPECT_DOUBLE_EQ(one.edgePrecision(), 1.0);
+
+  setEdgesFromElevation(map, 3);  // three cells off: missed, and every detection is false
+  MapErrorStats three;
+  accumulateMapError(map, pose, pose, truth, MapErrorOptions{}, three);
+  EXPECT_EQ(three.true_edges, 4u * 40u);
+  EXPECT_DOUBLE_EQ(three.edgeRecall(), 0.0);
+  EXPECT_DOUBLE_EQ(three.edgePrecision(), 0.0);
+
+  map.edge.assign(map.geometry.size(), 0.0f);  // no edges in the map
+  MapErrorStats none;
+  accumulateMapError(map, pose, pose, truth, MapErrorOptions{}, none);
+  EXPECT_DOUBLE_EQ(none.edgeRecall(), 0.0);
+  EXPECT_EQ(none.edges_detected, 0u);
+  EXPECT_TRUE(std::isnan(none.edgePrecision()));
 }
 
 TEST(MapError, TheEstimatesDriftIsCompensated) {

@@ -4,7 +4,7 @@
  *        - StampPairer: pairs the estimate (/odometry) with the truth (/ground_truth/odom) by nearest stamp;
  *        - EstimatorErrorMetrics: the estimator's error against truth over a walk (end-of-walk drift, RMS
  *          roll/pitch and velocity errors);
- *        - accumulateMapError: the elevation map's height error against the true terrain, with the
+ *        - accumulateMapError: the elevation map's height and edge errors against the true terrain, with the
  *          estimate's error at the map's stamp compensated (the map is robot-centric: the drift of the
  *          estimate's odom frame moves the map with it and is harmless to the robot).
  *
@@ -24,6 +24,7 @@
 #include <functional>
 #include <limits>
 #include <utility>
+#include <vector>
 
 namespace launch_configs {
 
@@ -175,69 +176,144 @@ struct MapErrorOptions {
   double footprint_half_y = 0.4;  ///< ... and across it [m]
   double edge_tolerance = 0.01;   ///< a cell is near an edge (skipped) if the true height within one cell
                                   ///< (3x3 neighbourhood at the cell spacing) differs from its own by more [m]
+  double edge_threshold = 0.06;   ///< a true edge: the true heights of a cell's 3x3 neighbourhood span at
+                                  ///< least this; a detected edge: the map's edge value is at least this [m]
+                                  ///< (the definitions of hexapod_perception's perception_sim rostest)
 };
 
-/// Sum of squared height errors over the compared cells (add maps together, then take rmse()).
+/// Sums over the compared cells (add maps together, then take rmse() and the edge ratios).
 struct MapErrorStats {
   double sum_sq = 0.0;
   double sum = 0.0;
-  std::uint64_t cells = 0;
+  std::uint64_t cells = 0;  ///< known, flat cells compared for height
   std::uint64_t maps = 0;
+  std::uint64_t true_edges = 0;           ///< true edge cells whose 3x3 map neighbourhood is known
+  std::uint64_t edges_found = 0;          ///< ... of which a map cell within 1 cell is a detected edge
+  std::uint64_t edges_detected = 0;       ///< detected edge cells
+  std::uint64_t edges_detected_true = 0;  ///< ... of which a cell within 1 cell is a true edge
   double rmse() const { return cells ? std::sqrt(sum_sq / cells) : std::numeric_limits<double>::quiet_NaN(); }
   double bias() const { return cells ? sum / cells : std::numeric_limits<double>::quiet_NaN(); }  ///< mean map - truth
+  /// Share of the true edges found within 1 cell (NaN without true edges).
+  double edgeRecall() const {
+    return true_edges ? double(edges_found) / true_edges : std::numeric_limits<double>::quiet_NaN();
+  }
+  /// Share of the detected edges within 1 cell of a true edge (NaN without detected edges).
+  double edgePrecision() const {
+    return edges_detected ? double(edges_detected_true) / edges_detected : std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 /**
- * @brief Adds the height errors of `map`'s known cells to `stats`.
+ * @brief Adds the height and edge errors of `map` to `stats`.
  *
  * The map is in the estimate's odom frame, built while the robot was at `estimate` (its pose at the map's
  * stamp), whose truth is `truth`. A cell centre c (with its height h) is carried into the truth frame by the
  * rigid motion that takes the estimated body pose onto the true one, translation and yaw only:
  *   c_true = p_true + Rz(yaw_true) Rz(yaw_est)^T (c - p_est),  h_true_frame = h + (z_true - z_est),
  * so the unobservable drift of the estimate (position, yaw) is compensated while a roll/pitch error, which
- * tilts the map, counts. Compared are the known cells within the footprint rectangle (body heading axes,
- * around p_est) whose true neighbourhood is flat within options.edge_tolerance; NaN truth heights are skipped.
+ * tilts the map, counts. The true heights are sampled at every cell centre so carried (and a 2-cell margin).
+ * Only cells within the footprint rectangle (body heading axes, around p_est) count:
+ *  - height: the known cells whose true 3x3 neighbourhood is flat within options.edge_tolerance;
+ *  - edges: a true edge cell (its true 3x3 neighbourhood spans >= edge_threshold) whose 3x3 map
+ *    neighbourhood is known is found if a map cell within 1 cell has edge >= edge_threshold; a detected
+ *    edge cell is right if a cell within 1 cell is a true edge.
+ * NaN truth heights are treated as unknown truth (the cell is not compared).
  * @param truth_height true terrain height [m] at a truth-frame (x, y)
  */
 inline void accumulateMapError(const hexapod_description::TerrainGrid& map, const BodyState& estimate,
                                const BodyState& truth, const std::function<double(double, double)>& truth_height,
                                const MapErrorOptions& options, MapErrorStats& stats) {
+  const hexapod_description::GridGeometry& g = map.geometry;
+  if (g.rows < 1 || g.cols < 1 || map.elevation.size() < g.size()) return;
   const double yaw_e = rollPitchYaw(estimate.orientation).z();
   const double yaw_t = rollPitchYaw(truth.orientation).z();
   const Eigen::Rotation2Dd heading_e(yaw_e);
   const Eigen::Rotation2Dd est_to_true(yaw_t - yaw_e);
   const Eigen::Vector2d pe = estimate.position.head<2>(), pt = truth.position.head<2>();
   const double dz = truth.position.z() - estimate.position.z();
-  const hexapod_description::GridGeometry& g = map.geometry;
-  if (map.elevation.size() < g.size()) return;
-  const double res = g.resolution;
-  const Eigen::Vector2d step_i = est_to_true * Eigen::Vector2d(res, 0.0);  // grid axes in the truth frame
-  const Eigen::Vector2d step_j = est_to_true * Eigen::Vector2d(0.0, res);
+  const bool have_edge = map.edge.size() >= g.size();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  // the cells in the footprint, as a row/column range (and a per-cell test)
+  const auto in_footprint = [&](int i, int j) {
+    const Eigen::Vector2d body = heading_e.inverse() * (g.cellCenter(i, j) - pe);
+    return std::abs(body.x()) < options.footprint_half_x && std::abs(body.y()) < options.footprint_half_y;
+  };
+  int i0 = g.rows, i1 = -1, j0 = g.cols, j1 = -1;
+  for (int i = 0; i < g.rows; ++i)
+    for (int j = 0; j < g.cols; ++j)
+      if (in_footprint(i, j)) i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
   ++stats.maps;
-  for (int i = 0; i < g.rows; ++i) {
-    for (int j = 0; j < g.cols; ++j) {
-      const float h = map.elevation[g.index(i, j)];
-      if (!std::isfinite(h)) continue;
-      const Eigen::Vector2d c = g.cellCenter(i, j);
-      const Eigen::Vector2d body = heading_e.inverse() * (c - pe);
-      if (std::abs(body.x()) >= options.footprint_half_x || std::abs(body.y()) >= options.footprint_half_y) continue;
-      const Eigen::Vector2d ct = pt + est_to_true * (c - pe);
-      const double ht = truth_height(ct.x(), ct.y());
+  if (i1 < 0) return;
+
+  // true heights at the carried cell centres of rows i0-2 .. i1+2, columns j0-2 .. j1+2
+  constexpr int kMargin = 2;
+  const int tr = i1 - i0 + 1 + 2 * kMargin, tc = j1 - j0 + 1 + 2 * kMargin;
+  std::vector<double> th(static_cast<std::size_t>(tr) * tc);
+  for (int a = 0; a < tr; ++a)
+    for (int b = 0; b < tc; ++b) {
+      const Eigen::Vector2d ct = pt + est_to_true * (g.cellCenter(i0 - kMargin + a, j0 - kMargin + b) - pe);
+      th[static_cast<std::size_t>(a) * tc + b] = truth_height(ct.x(), ct.y());
+    }
+  const auto truthAt = [&](int i, int j) { return th[static_cast<std::size_t>(i - i0 + kMargin) * tc + (j - j0 + kMargin)]; };
+  // span of the true 3x3 neighbourhood of (i, j), NaN if a true height is unknown (i, j within 1 of the range)
+  const auto span = [&](int i, int j) {
+    double lo = 1e300, hi = -1e300;
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const double v = truthAt(i + di, j + dj);
+        if (!std::isfinite(v)) return kNaN;
+        lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+    return hi - lo;
+  };
+  const auto trueEdge = [&](int i, int j) {
+    const double s = span(i, j);
+    return std::isfinite(s) && s >= options.edge_threshold;
+  };
+  const auto known = [&](int i, int j) { return g.inside(i, j) && std::isfinite(map.elevation[g.index(i, j)]); };
+  const auto detected = [&](int i, int j) {
+    if (!have_edge || !g.inside(i, j)) return false;
+    const float v = map.edge[g.index(i, j)];
+    return std::isfinite(v) && v >= options.edge_threshold;
+  };
+
+  for (int i = i0; i <= i1; ++i) {
+    for (int j = j0; j <= j1; ++j) {
+      if (!in_footprint(i, j)) continue;
+      const double ht = truthAt(i, j);
       if (!std::isfinite(ht)) continue;
-      bool flat = true;
-      for (int di = -1; di <= 1 && flat; ++di) {
-        for (int dj = -1; dj <= 1 && flat; ++dj) {
-          if (di == 0 && dj == 0) continue;
-          const Eigen::Vector2d q = ct + di * step_i + dj * step_j;
-          const double hn = truth_height(q.x(), q.y());
-          flat = std::isfinite(hn) && std::abs(hn - ht) <= options.edge_tolerance;
+      // height
+      if (known(i, j)) {
+        bool flat = true;
+        for (int di = -1; di <= 1 && flat; ++di)
+          for (int dj = -1; dj <= 1 && flat; ++dj) {
+            const double hn = truthAt(i + di, j + dj);
+            flat = std::isfinite(hn) && std::abs(hn - ht) <= options.edge_tolerance;
+          }
+        if (flat) {
+          const double e = (map.elevation[g.index(i, j)] + dz) - ht;
+          stats.sum_sq += e * e;
+          stats.sum += e;
+          ++stats.cells;
         }
       }
-      if (!flat) continue;
-      const double e = (h + dz) - ht;
-      stats.sum_sq += e * e;
-      stats.sum += e;
-      ++stats.cells;
+      // edges, found and detected within 1 cell
+      bool all_known = true, found = false, near_true = false;
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          all_known = all_known && known(i + di, j + dj);
+          found = found || detected(i + di, j + dj);
+          near_true = near_true || trueEdge(i + di, j + dj);
+        }
+      if (trueEdge(i, j) && all_known) {
+        ++stats.true_edges;
+        if (found) ++stats.edges_found;
+      }
+      if (detected(i, j)) {
+        ++stats.edges_detected;
+        if (near_true) ++stats.edges_detected_true;
+      }
     }
   }
 }
