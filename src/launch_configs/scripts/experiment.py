@@ -32,7 +32,7 @@ MODES = {"blind": {"blind": "true"}, "optimised": {"blind": "false"}}
 PROFILES = ("realistic", "ideal")
 # estimator and map columns of a run's JSON (walk_experiment), summarised as medians over the runs
 ESTIMATION_KEYS = ("estimator_pos_drift_m", "estimator_pos_drift_pct", "estimator_yaw_drift_deg",
-                   "estimator_rp_rms_deg", "estimator_vel_rms", "estimator_z_err_m", "map_rmse_m")
+                   "estimator_rp_rms_deg", "estimator_vel_rms", "estimator_z_err_m", "map_rmse_m", "map_edge_recall")
 
 
 def free_port():
@@ -232,6 +232,15 @@ def write_report(path, rows, runs, args, extra=""):
         lines += ["", f"Optimised / blind: slips {fmt(o.get('slip_reduction_pct'), '.0f')} % fewer (paper 96 %), "
                   f"roll variance {o['roll_variance_ratio_pct']:.0f} % (paper 48 %), "
                   f"pitch variance {fmt(o.get('pitch_variance_ratio_pct'), '.0f')} % (paper 59 %)."]
+    if "blind" in rows and "optimised" in rows:
+        b = rows["blind"]
+        red = o.get("slip_reduction_pct")
+        falls = sum(r["falls"] for r in rows.values())
+        crossed = all(r["completed"] == r["runs"] for r in rows.values())
+        yes = lambda ok: "met" if ok else "NOT met"  # noqa: E731
+        lines += ["", f"Goals: optimised slips >= 90 % fewer than blind: {yes(red is not None and red >= 90)} "
+                  f"({o['slips']} vs {b['slips']}); no falls: {yes(falls == 0)} ({falls}); every run crossed: "
+                  f"{yes(crossed)}."]
     lines += ["", "## Runs", "",
               "| run | result | slips | edge touchdowns | distance (m) | roll var | pitch var | est. drift (m) "
               "| est. yaw drift (°) | est. roll/pitch RMS (°) | est. velocity RMS (m/s) | map RMSE (cm) | wall (s) |",
