@@ -126,8 +126,23 @@ TEST(Stack, StandsAndWalks) {
   }, 600)) << "sim time did not advance while walking";
   cmd.publish(geometry_msgs::Twist());
   std::lock_guard<std::mutex> l(rec.mu);
+  const double dx = rec.odom->pose.pose.position.x - x0, dy = rec.odom->pose.pose.position.y - y0;
+  EXPECT_GT(dx, min_distance_ratio * speed * walk_time) << "walked " << dx << " m in " << walk_time << " s";
+  EXPECT_LT(std::abs(dy), 0.15 * std::max(dx, 0.1)) << "lateral drift";
+  EXPECT_GT(rec.min_height, min_height) << "the body came down: fall";
+  EXPECT_LT(rec.max_tilt, 0.35) << "the body tilted by " << rec.max_tilt << " rad";
+  EXPECT_NE(rec.gait->mode, hexapod_msgs::GaitState::MODE_DAMPING) << "the controller went into its safe damping mode";
+  if (!blind) {
+    EXPECT_GT(rec.maps, 10) << "perception published too few elevation maps";
+    EXPECT_GT(rec.requests, 5) << "the controller sent too few foothold requests";
+    EXPECT_GE(rec.plans, rec.requests - 1) << "the planner did not answer every request";
+    EXPECT_GE(rec.plans_ok, 0.8 * rec.plans) << "too few plans with an OK status";
+    EXPECT_GT(rec.gait->planned_steps, 0u) << "the controller never used a plan";
+  }
   if (check_estimate) {
-    ASSERT_FALSE(rec.estimates.empty()) << "no /odometry from the state estimator";
+    EXPECT_FALSE(rec.estimates.empty()) << "no /odometry from the state estimator";
+  }
+  if (check_estimate && !rec.estimates.empty()) {
     // the estimate nearest the truth's last stamp (both at 200 Hz on the same ticks)
     const uint64_t t_true = rec.odom->header.stamp.toNSec();
     auto it = rec.estimates.lower_bound(t_true);
@@ -159,19 +174,6 @@ TEST(Stack, StandsAndWalks) {
     } catch (const tf2::TransformException& ex) {
       ADD_FAILURE() << "no TF odom -> base_link at the estimate's stamp: " << ex.what();
     }
-  }
-  const double dx = rec.odom->pose.pose.position.x - x0, dy = rec.odom->pose.pose.position.y - y0;
-  EXPECT_GT(dx, min_distance_ratio * speed * walk_time) << "walked " << dx << " m in " << walk_time << " s";
-  EXPECT_LT(std::abs(dy), 0.15 * std::max(dx, 0.1)) << "lateral drift";
-  EXPECT_GT(rec.min_height, min_height) << "the body came down: fall";
-  EXPECT_LT(rec.max_tilt, 0.35) << "the body tilted by " << rec.max_tilt << " rad";
-  EXPECT_NE(rec.gait->mode, hexapod_msgs::GaitState::MODE_DAMPING) << "the controller went into its safe damping mode";
-  if (!blind) {
-    EXPECT_GT(rec.maps, 10) << "perception published too few elevation maps";
-    EXPECT_GT(rec.requests, 5) << "the controller sent too few foothold requests";
-    EXPECT_GE(rec.plans, rec.requests - 1) << "the planner did not answer every request";
-    EXPECT_GE(rec.plans_ok, 0.8 * rec.plans) << "too few plans with an OK status";
-    EXPECT_GT(rec.gait->planned_steps, 0u) << "the controller never used a plan";
   }
 }
 
