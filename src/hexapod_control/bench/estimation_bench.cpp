@@ -1,5 +1,5 @@
 // hexapod_estimation_bench: StateEstimator::update() time on a synthetic walk (no simulator): the body
-// moves forward with small oscillations over feet held in the world; the IMU carries the realistic noise
+// moves forward with small oscillations over feet on the ground (rolling without slipping); the IMU carries the realistic noise
 // (BMI088-class densities) and a gyro bias, the encoders are the IK of the feet quantised to 14 bits. Two
 // cases: a tripod gait (3 stance feet, alternating every 0.3 s) and all six feet in stance (the body sways
 // over them). Prints `BENCH estimation.update median_us=... p99_us=...` (the worse of the two cases) with
@@ -34,19 +34,20 @@ struct Pose {
 };
 /// Body pose at t: forward at vx (tripod) or swaying in place (six feet), roll/pitch/yaw oscillations.
 Pose pose(double t, bool walk) {
+  // every term starts at rest at t = 0 (the estimator initialised standing still)
   Pose s;
-  const double w = 2 * kPi / 0.6;
+  const double w = 2 * kPi / 0.6, tau = 0.3;
+  auto c = [t](double A, double f) { return A * (1 - std::cos(f * t)); };     // position
+  auto cdd = [t](double A, double f) { return A * f * f * std::cos(f * t); };  // acceleration
   if (walk) {
-    s.p = Vector3d(0.2 * t, 0.01 * std::sin(w * t), 0.25 + 0.005 * std::sin(2 * w * t));
-    s.a = Vector3d(0, -0.01 * w * w * std::sin(w * t), -0.005 * 4 * w * w * std::sin(2 * w * t));
+    s.p = Vector3d(0.2 * (t - tau * (1 - std::exp(-t / tau))), c(0.01, w), 0.25 + c(0.005, 2 * w));
+    s.a = Vector3d(0.2 / tau * std::exp(-t / tau), cdd(0.01, w), cdd(0.005, 2 * w));
   } else {
-    s.p = Vector3d(0.03 * std::sin(w * t), 0.02 * std::sin(0.5 * w * t), 0.25 + 0.01 * std::sin(w * t));
-    s.a = Vector3d(-0.03 * w * w * std::sin(w * t), -0.02 * 0.25 * w * w * std::sin(0.5 * w * t),
-                   -0.01 * w * w * std::sin(w * t));
+    s.p = Vector3d(c(0.03, w), c(0.02, 0.5 * w), 0.25 + c(0.01, w));
+    s.a = Vector3d(cdd(0.03, w), cdd(0.02, 0.5 * w), cdd(0.01, w));
   }
-  s.R = (Eigen::AngleAxisd(0.05 * std::sin(0.5 * w * t), Vector3d::UnitZ()) *
-         Eigen::AngleAxisd(0.015 * std::sin(2 * w * t), Vector3d::UnitY()) *
-         Eigen::AngleAxisd(0.02 * std::sin(w * t), Vector3d::UnitX()))
+  s.R = (Eigen::AngleAxisd(c(0.05, 0.5 * w), Vector3d::UnitZ()) * Eigen::AngleAxisd(c(0.015, 2 * w), Vector3d::UnitY()) *
+         Eigen::AngleAxisd(c(0.02, w), Vector3d::UnitX()))
             .toRotationMatrix();
   return s;
 }
@@ -75,7 +76,8 @@ CaseResult runCase(const hexapod_description::RobotDescription& robot, bool trip
   };
   std::vector<Vector3d> foot(n), lift(n), target(n);
   std::vector<double> t_lift(n, 0.0);
-  std::vector<bool> stance(n, true);
+  std::vector<bool> stance(n, true), was_stance(n, false);
+  std::vector<Matrix3d> foot_rot(n, Matrix3d::Identity());
   for (int i = 0; i < n; ++i) foot[i] = nominal(i, 0.0);
 
   std::mt19937 rng(17);
@@ -113,6 +115,15 @@ CaseResult runCase(const hexapod_description::RobotDescription& robot, bool trip
       }
       Vector3d q;
       kin[i].inverse(b.R.transpose() * (w - b.p) - robot.legs[i].hip_position, q);
+      // the sphere foot rolls without slipping: its centre follows the foot's rotation
+      const Matrix3d rf = b.R * Eigen::AngleAxisd(kin[i].mountYaw() + q[0], Vector3d::UnitZ()) *
+                          Eigen::AngleAxisd(q[1] + q[2], robot.legs[i].joints[1].axis.normalized());
+      if (st && was_stance[i]) {
+        const Eigen::AngleAxisd d(rf * foot_rot[i].transpose());
+        foot[i] += robot.legs[i].foot_radius * (d.angle() * d.axis()).cross(Vector3d::UnitZ());
+      }
+      foot_rot[i] = rf;
+      was_stance[i] = st;
       for (int j = 0; j < 3; ++j) s.q[3 * i + j] = std::round(q[j] / step) * step;
     }
     s.tick = k;
@@ -146,6 +157,6 @@ int main() {
               std::max(c3.median, c6.median), std::max(c3.p99, c6.p99), c3.median, c3.p99, c6.median, c6.p99,
               c3.ticks + c6.ticks);
   std::printf("BENCH estimation.synthetic_walk pos_err_m=%.4f yaw_err_deg=%.3f distance_m=%.2f\n", c3.pos_err,
-              std::abs(c3.yaw_err_deg), 0.2 * ticks * kDt);
+              std::abs(c3.yaw_err_deg), pose(ticks * kDt, true).p.x());
   return 0;
 }

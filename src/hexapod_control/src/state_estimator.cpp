@@ -13,7 +13,10 @@
 // Update (every stance foot, sequentially): z = hip_i + FK(q_i) = R^T (f_i - p) + noise, its covariance
 // J diag(encoder_sigma^2) J^T + kinematic_sigma^2 I. A residual beyond the chi^2(3) gate `slip_gate` is
 // rejected (slip or bad reading); after two consecutive rejections the foot is re-anchored at its
-// kinematic position. A foot entering stance is anchored (state augmentation with the correct cross
+// kinematic position. With foot_rolling, the sphere foot rolls without slipping: the foot state is the
+// centre at anchoring and the measurement adds the rolling displacement r (phi x z) of the centre, phi the
+// foot's rotation in odom since then (a 2 cm foot turning 0.15 rad per stance moves its centre 3 mm). A
+// foot entering stance is anchored (state augmentation with the correct cross
 // covariance with p and theta, so re-anchoring gives no spurious information).
 #include "hexapod_control/state_estimator.h"
 
@@ -65,7 +68,9 @@ struct StateEstimator::Impl {
   // nominal state
   Vec3 p = Vec3::Zero(), v = Vec3::Zero(), ba = Vec3::Zero(), bg = Vec3::Zero();
   Mat3 R = Mat3::Identity();
-  std::array<Vec3, kMaxLegs> foot{};
+  std::array<Vec3, kMaxLegs> foot{};       ///< foot centre at anchoring (odom)
+  std::array<Mat3, kMaxLegs> foot_rot0{};  ///< the foot's orientation in odom at anchoring
+  std::array<Vec3, kMaxLegs> roll{};       ///< displacement of the centre by rolling since anchoring (odom)
   MatN P = MatN::Zero();
   // bookkeeping
   std::array<bool, kMaxLegs> anchored{};  ///< foot state in use (the leg is in stance)
@@ -100,6 +105,7 @@ void StateEstimator::Config::validate() const {
   requireRange("estimator.initial_gyro_bias_sigma", initial_gyro_bias_sigma, 1e-6, 0.5, "rad/s");
   requireRange("estimator.initial_accel_bias_sigma", initial_accel_bias_sigma, 1e-5, 5.0, "m/s^2");
   requireRange("estimator.gravity", gravity, 9.0, 10.0, "m/s^2");
+  // foot_rolling: a bool, nothing to check
 }
 
 StateEstimator::StateEstimator(const hexapod_description::RobotDescription& robot, const Config& config)
@@ -136,7 +142,7 @@ Eigen::Vector3d StateEstimator::gyroBias() const { return impl_->bg; }
 Eigen::Vector3d StateEstimator::accelBias() const { return impl_->ba; }
 Eigen::Vector3d StateEstimator::footPosition(int leg) const {
   if (leg < 0 || leg >= robot_.numLegs()) throw std::out_of_range("StateEstimator::footPosition: leg index");
-  return impl_->foot[leg];
+  return impl_->foot[leg] + impl_->roll[leg];
 }
 
 void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance_in) {
@@ -206,6 +212,15 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
   for (int i = 0; i < nl; ++i) stance[i] = i < static_cast<int>(stance_in.size()) && stance_in[i];
 
   auto footInBase = [&](int i) -> Vec3 { return robot_.legs[i].hip_position + kin_[i].forward(qleg[i]); };
+  // Orientation of leg i's foot (rigid with the shank) in odom: R times the joint chain's rotation.
+  auto footRot = [&](int i) -> Mat3 {
+    Mat3 r = m.R;
+    for (int k = 0; k < 3; ++k) {
+      const auto& j = robot_.legs[i].joints[k];
+      r = r * j.origin.linear() * Eigen::AngleAxisd(qleg[i][k], j.axis.normalized()).toRotationMatrix();
+    }
+    return r;
+  };
 
   // ---- start-up: average gyro and accelerometer while standing ----
   if (status_ == Status::kInitialising) {
@@ -369,6 +384,8 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
                             m.R * measCov(i) * m.R.transpose();
     m.anchored[i] = true;
     m.rejects[i] = 0;
+    m.roll[i].setZero();
+    if (config_.foot_rolling) m.foot_rot0[i] = footRot(i);
   };
   auto release = [&](int i) {
     const int fi = kF + 3 * i;
@@ -392,10 +409,17 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
     }
     const int fi = kF + 3 * i;
     const Mat3 Rt = m.R.transpose();
-    const Vec3 d = m.foot[i] - m.p;
+    // Rolling without slip: the centre has moved by r (phi x z) since anchoring, phi the foot's rotation in
+    // odom; phi moves with the attitude error, so the attitude column uses the contact point d - r z.
+    const double rad = config_.foot_rolling ? robot_.legs[i].foot_radius : 0.0;
+    if (config_.foot_rolling) {
+      const Eigen::AngleAxisd aa(footRot(i) * m.foot_rot0[i].transpose());
+      m.roll[i] = rad * (aa.angle() * aa.axis()).cross(Vec3::UnitZ());
+    }
+    const Vec3 d = m.foot[i] + m.roll[i] - m.p;
     const Vec3 r = z - Rt * d;
-    // H = [-R^T (p), R^T [d]x (theta), R^T (foot i)]; H^T blocks: -R, -[d]x R, R
-    const Mat3 HtT = -hat(d) * m.R;
+    // H = [-R^T (p), R^T [d - r z]x (theta), R^T (foot i)]; H^T blocks: -R, -[d - r z]x R, R
+    const Mat3 HtT = -hat(d - rad * Vec3::UnitZ()) * m.R;
     Eigen::Matrix<double, kN, 3> PHt = -P.middleCols<3>(kP) * m.R;
     PHt.noalias() += P.middleCols<3>(kT) * HtT;
     PHt.noalias() += P.middleCols<3>(fi) * m.R;

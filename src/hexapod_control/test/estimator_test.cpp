@@ -71,6 +71,9 @@ struct Scenario {
   double gyro_density = kGyroDensity, accel_density = kAccelDensity;
   double foot_noise = 0.0;  ///< [m] white kinematic model error added to each foot point before IK
   bool quantise = true;
+  /// The sphere feet roll on the ground without slipping (as in the simulator): a stance foot's centre moves
+  /// by r (dphi x z) when the foot (rigid with the shank) turns by dphi in the world.
+  bool rolling = true;
   bool walk = true;
   // faults
   int slip_leg = -1;
@@ -126,6 +129,8 @@ class Sim {
     lift_.resize(n);
     target_.resize(n);
     t_lift_.assign(n, 0.0);
+    foot_rot_.resize(n);
+    was_stance_.assign(n, false);
     stance_.assign(n, true);
     for (int i = 0; i < n; ++i) foot_[i] = nominalFoot(i, sc_.truth(0));
   }
@@ -180,6 +185,17 @@ class Sim {
       fb += sc_.foot_noise * Vector3d(n01(rng_), n01(rng_), n01(rng_));
       Vector3d q;
       kin_[i].inverse(fb - leg.hip_position, q);
+      if (sc_.rolling) {
+        // foot orientation: hip yaw about z, then the two pitch joints about the thigh joint's axis
+        const Matrix3d rf = truth_.R * Eigen::AngleAxisd(kin_[i].mountYaw() + q[0], Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(q[1] + q[2], leg.joints[1].axis.normalized());
+        if (stance_[i] && was_stance_[i]) {
+          const Vector3d dphi = logSO3(rf * foot_rot_[i].transpose());
+          foot_[i] += leg.foot_radius * dphi.cross(Vector3d::UnitZ());
+        }
+        foot_rot_[i] = rf;
+      }
+      was_stance_[i] = stance_[i];
       for (int j = 0; j < 3; ++j)
         s.q[3 * i + j] = sc_.quantise ? std::round(q[j] / kEncoderStep) * kEncoderStep : q[j];
     }
@@ -219,6 +235,8 @@ class Sim {
   std::vector<LegKinematics> kin_;
   std::vector<Vector3d> foot_, lift_, target_;  ///< world feet; swing start and end
   std::vector<double> t_lift_;
+  std::vector<Matrix3d> foot_rot_;
+  std::vector<bool> was_stance_;
   std::vector<bool> stance_;
   Truth truth_;
   long k_ = 0;
@@ -510,4 +528,18 @@ TEST(StateEstimator, NonFiniteEncoderDropped) {
   run(sim, est, sc.t_walk + 1.0);
   EXPECT_TRUE(est.estimate().position.allFinite());
   EXPECT_LT(errors(est, sim.truth()).p.norm(), 0.01);
+}
+
+TEST(StateEstimator, RollingFeetAreModelled) {
+  // the synthetic feet roll (Scenario::rolling); taking their centres as fixed drifts by the rolling
+  const Scenario sc = walkScenario();
+  auto cfg = realisticConfig();
+  cfg.kinematic_sigma = 1.5e-3;
+  const WalkResult rolling = walk(sc, cfg, 21, 12.0);
+  cfg.foot_rolling = false;
+  const WalkResult fixed = walk(sc, cfg, 21, 12.0);
+  std::printf("rolling feet: drift %.4f m modelled, %.4f m with fixed centres (%.2f m walked)\n", rolling.pos_err_end,
+              fixed.pos_err_end, rolling.dist);
+  EXPECT_LT(rolling.pos_err_end, 0.005 * rolling.dist);
+  EXPECT_GT(fixed.pos_err_end, 4.0 * rolling.pos_err_end);
 }

@@ -49,6 +49,9 @@ class StateEstimator {
     double initial_gyro_bias_sigma = 5.3e-3;   ///< [rad/s] (0.3 deg/s)
     double initial_accel_bias_sigma = 0.05;    ///< [m/s^2]
     double gravity = 9.81;                  ///< [m/s^2]
+    /// The sphere feet roll on the ground without slipping: a stance foot's centre moves with the foot's
+    /// rotation (radius robot.legs[i].foot_radius). false: the centre is taken as fixed.
+    bool foot_rolling = true;
     void validate() const;                  ///< throws hexapod_description::ParameterError
   };
 
