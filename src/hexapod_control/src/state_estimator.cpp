@@ -16,8 +16,9 @@
 // kinematic position. With foot_rolling, the sphere foot rolls without slipping: the foot state is the
 // centre at anchoring and the measurement adds the rolling displacement r (phi x z) of the centre, phi the
 // foot's rotation in odom since then (a 2 cm foot turning 0.15 rad per stance moves its centre 3 mm). A
-// foot entering stance is anchored (state augmentation with the correct cross
-// covariance with p and theta, so re-anchoring gives no spurious information).
+// foot entering stance is anchored (state augmentation with the correct cross covariance with p and theta,
+// so anchoring gives no spurious information), and anchored again every tick for touchdown_settle: the
+// impact and the settling of the foot give no information.
 #include "hexapod_control/state_estimator.h"
 
 #include <hexapod_description/validation.h>
@@ -75,6 +76,8 @@ struct StateEstimator::Impl {
   // bookkeeping
   std::array<bool, kMaxLegs> anchored{};  ///< foot state in use (the leg is in stance)
   std::array<int, kMaxLegs> rejects{};    ///< consecutive gate rejections
+  std::array<double, kMaxLegs> t_touchdown{};  ///< when the leg entered stance [s]
+  std::array<bool, kMaxLegs> was_stance{};
   Eigen::VectorXd q_good;                 ///< last accepted encoder reading per joint
   Eigen::VectorXd q_good_stamp;           ///< its time [s]
   Eigen::VectorXi jump_rejects;
@@ -105,6 +108,7 @@ void StateEstimator::Config::validate() const {
   requireRange("estimator.initial_gyro_bias_sigma", initial_gyro_bias_sigma, 1e-6, 0.5, "rad/s");
   requireRange("estimator.initial_accel_bias_sigma", initial_accel_bias_sigma, 1e-5, 5.0, "m/s^2");
   requireRange("estimator.gravity", gravity, 9.0, 10.0, "m/s^2");
+  requireRange("estimator.touchdown_settle", touchdown_settle, 0.0, 0.2, "s");
   // foot_rolling: a bool, nothing to check
 }
 
@@ -334,7 +338,7 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
     // applied in place by block rows, then block columns, in an order that reads each source block before
     // it is modified.
     const double dt2 = 0.5 * dt * dt;
-    const Mat3 Sf = hat(fw);
+    const Mat3 Sf = imu_ok ? hat(fw) : Mat3::Zero();  // without IMU the velocity does not depend on R
     const Mat3 Apt = -dt2 * Sf, Avt = -dt * Sf;
     const Mat3 Apb = -dt2 * R0, Avb = -dt * R0, Atg = -dt * R0;
     P.middleRows<3>(kP) += dt * P.middleRows<3>(kV);
@@ -397,13 +401,16 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
 
   // ---- kinematic updates of the stance feet ----
   for (int i = 0; i < nl; ++i) {
+    if (stance[i] && !m.was_stance[i]) m.t_touchdown[i] = s.stamp;
+    m.was_stance[i] = stance[i];
     if (!stance[i]) {
       if (m.anchored[i]) release(i);
       continue;
     }
     if (!leg_ok[i]) continue;  // no usable reading: the foot keeps its state
     const Vec3 z = footInBase(i);
-    if (!m.anchored[i]) {
+    // a foot that has just touched down (impact, settling) is anchored again every tick: no information
+    if (!m.anchored[i] || s.stamp - m.t_touchdown[i] < config_.touchdown_settle) {
       anchor(i, z);
       continue;
     }

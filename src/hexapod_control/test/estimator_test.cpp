@@ -79,6 +79,7 @@ struct Scenario {
   int slip_leg = -1;
   double slip_start = 0, slip_duration = 0.1;
   Vector3d slip{0.05, 0, 0};
+  double late_touchdown = 0.0;  ///< [s] the stance flag rises this long before the foot lands (1 cm higher)
   int glitch_joint = -1;
   double glitch_time = 0;
   double nan_imu_time = -1;
@@ -129,6 +130,7 @@ class Sim {
     lift_.resize(n);
     target_.resize(n);
     t_lift_.assign(n, 0.0);
+    t_down_.assign(n, -1.0);
     foot_rot_.resize(n);
     was_stance_.assign(n, false);
     stance_.assign(n, true);
@@ -153,7 +155,10 @@ class Sim {
       const bool in_a = std::find(robot().tripod_groups[0].begin(), robot().tripod_groups[0].end(), i) !=
                         robot().tripod_groups[0].end();
       const bool st = ph < 0 || (ph == 0) == in_a;
-      if (st && !stance_[i]) foot_[i] = nominalFoot(i, sc_.truth(t + sc_.stance_time / 2));
+      if (st && !stance_[i]) {
+        foot_[i] = nominalFoot(i, sc_.truth(t + sc_.stance_time / 2));
+        t_down_[i] = t;
+      }
       if (!st && stance_[i]) {  // lift-off: swing to the next foothold (continuous joint angles)
         lift_[i] = foot_[i];
         target_[i] = nominalFoot(i, sc_.truth(t + 1.5 * sc_.stance_time));
@@ -175,8 +180,12 @@ class Sim {
     for (int i = 0; i < n; ++i) {
       const auto& leg = robot().legs[i];
       Vector3d fb;  // foot centre in base_link
-      if (stance_[i])
-        fb = truth_.R.transpose() * (foot_[i] - truth_.p);
+      if (stance_[i]) {
+        Vector3d w = foot_[i];
+        const double since = t - t_down_[i];
+        if (since < sc_.late_touchdown) w.z() += 0.01 * (1.0 - since / sc_.late_touchdown);
+        fb = truth_.R.transpose() * (w - truth_.p);
+      }
       else {
         const double u = std::min((t - t_lift_[i]) / sc_.stance_time, 1.0);
         const Vector3d w = lift_[i] + u * (target_[i] - lift_[i]) + Vector3d(0, 0, 0.05 * std::sin(kPi * u));
@@ -234,7 +243,7 @@ class Sim {
   std::mt19937 rng_;
   std::vector<LegKinematics> kin_;
   std::vector<Vector3d> foot_, lift_, target_;  ///< world feet; swing start and end
-  std::vector<double> t_lift_;
+  std::vector<double> t_lift_, t_down_;
   std::vector<Matrix3d> foot_rot_;
   std::vector<bool> was_stance_;
   std::vector<bool> stance_;
@@ -542,4 +551,18 @@ TEST(StateEstimator, RollingFeetAreModelled) {
               fixed.pos_err_end, rolling.dist);
   EXPECT_LT(rolling.pos_err_end, 0.005 * rolling.dist);
   EXPECT_GT(fixed.pos_err_end, 4.0 * rolling.pos_err_end);
+}
+
+TEST(StateEstimator, LateTouchdownSettles) {
+  // the stance flag rises 8 ms before the foot lands (it is still 1 cm up and descending)
+  Scenario sc = walkScenario();
+  sc.late_touchdown = 0.008;
+  auto cfg = realisticConfig();
+  const WalkResult settled = walk(sc, cfg, 23, 8.0);
+  cfg.touchdown_settle = 0.0;
+  const WalkResult raw = walk(sc, cfg, 23, 8.0);
+  std::printf("late touchdown: z error %.4f m with touchdown_settle, %.4f m without; pos %.4f / %.4f m\n",
+              settled.z_err_end, raw.z_err_end, settled.pos_err_end, raw.pos_err_end);
+  EXPECT_LT(settled.z_err_end, 0.005);
+  EXPECT_LT(settled.z_err_end, 0.5 * raw.z_err_end);
 }

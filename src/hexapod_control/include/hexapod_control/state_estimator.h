@@ -52,6 +52,9 @@ class StateEstimator {
     /// The sphere feet roll on the ground without slipping: a stance foot's centre moves with the foot's
     /// rotation (radius robot.legs[i].foot_radius). false: the centre is taken as fixed.
     bool foot_rolling = true;
+    /// [s] after a leg enters stance its foot is re-anchored every tick (impact, settling) for this long
+    /// before its kinematics update the estimate.
+    double touchdown_settle = 0.01;
     void validate() const;                  ///< throws hexapod_description::ParameterError
   };
 
