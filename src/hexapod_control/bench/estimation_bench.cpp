@@ -29,7 +29,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kStance = 0.3;  // [s]
 
 struct Pose {
-  Vector3d p, a;
+  Vector3d p;
   Matrix3d R;
 };
 /// Body pose at t: forward at vx (tripod) or swaying in place (six feet), roll/pitch/yaw oscillations.
@@ -38,23 +38,25 @@ Pose pose(double t, bool walk) {
   Pose s;
   const double w = 2 * kPi / 0.6, tau = 0.3;
   auto c = [t](double A, double f) { return A * (1 - std::cos(f * t)); };     // position
-  auto cdd = [t](double A, double f) { return A * f * f * std::cos(f * t); };  // acceleration
   if (walk) {
     s.p = Vector3d(0.2 * (t - tau * (1 - std::exp(-t / tau))), c(0.01, w), 0.25 + c(0.005, 2 * w));
-    s.a = Vector3d(0.2 / tau * std::exp(-t / tau), cdd(0.01, w), cdd(0.005, 2 * w));
   } else {
     s.p = Vector3d(c(0.03, w), c(0.02, 0.5 * w), 0.25 + c(0.01, w));
-    s.a = Vector3d(cdd(0.03, w), cdd(0.02, 0.5 * w), cdd(0.01, w));
   }
   s.R = (Eigen::AngleAxisd(c(0.05, 0.5 * w), Vector3d::UnitZ()) * Eigen::AngleAxisd(c(0.015, 2 * w), Vector3d::UnitY()) *
          Eigen::AngleAxisd(c(0.02, w), Vector3d::UnitX()))
             .toRotationMatrix();
   return s;
 }
-Vector3d bodyRate(double t, bool walk) {
-  const double h = 1e-5;
-  const Eigen::AngleAxisd aa(pose(t - h, walk).R.transpose() * pose(t + h, walk).R);
-  return aa.angle() * aa.axis() / (2 * h);
+/// The IMU sample of the tick ending at t, as the simulator gives it: the mean body rate over the tick and
+/// the specific force from the velocity change over it, in the body frame at its end (before bias, noise).
+void imuSample(double t, bool walk, Vector3d& gyro, Vector3d& accel) {
+  const Pose b = pose(t, walk), a = pose(t - kDt, walk);
+  const Eigen::AngleAxisd aa(a.R.transpose() * b.R);
+  gyro = aa.angle() * aa.axis() / kDt;
+  const double h = 1e-6;
+  auto vel = [&](double u) { return Vector3d((pose(u + h, walk).p - pose(u - h, walk).p) / (2 * h)); };
+  accel = b.R.transpose() * ((vel(t) - vel(t - kDt)) / kDt + Vector3d(0, 0, 9.81));
 }
 
 struct CaseResult {
@@ -129,10 +131,10 @@ CaseResult runCase(const hexapod_description::RobotDescription& robot, bool trip
     s.tick = k;
     s.stamp = t;
     s.imu_valid = true;
-    s.gyro = (tb > 0 ? bodyRate(tb, tripod) : Vector3d::Zero()) + gyro_bias +
-             sg * Vector3d(n01(rng), n01(rng), n01(rng));
-    s.accel = b.R.transpose() * ((tb > 0 ? b.a : Vector3d::Zero()) + Vector3d(0, 0, 9.81)) +
-              sa * Vector3d(n01(rng), n01(rng), n01(rng));
+    Vector3d gyro = Vector3d::Zero(), accel = b.R.transpose() * Vector3d(0, 0, 9.81);
+    if (tb > kDt) imuSample(tb, tripod, gyro, accel);
+    s.gyro = gyro + gyro_bias + sg * Vector3d(n01(rng), n01(rng), n01(rng));
+    s.accel = accel + sa * Vector3d(n01(rng), n01(rng), n01(rng));
     const auto t0 = Clock::now();
     est.update(s, stance);
     const double dt_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();

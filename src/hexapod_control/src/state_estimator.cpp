@@ -318,21 +318,23 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
       qg = config_.gyro_noise_density;
     } else {
       w = m.omega_body;  // hold the last body rate; constant velocity
-      fb = m.R.transpose() * Vec3(0, 0, config_.gravity);
       qa = kNoImuAccelNoise;
       qg = kNoImuGyroNoise;
     }
-    const Vec3 fw = m.R * fb;
-    const Vec3 a = fw - Vec3(0, 0, config_.gravity);
-    // nominal strapdown (the transition below uses R at the start of the step)
+    // nominal strapdown. An IMU sample is the mean over the tick that ends at its stamp (as the simulator's
+    // IMU: the specific force from the velocity change over the tick in the frame at its end, the body
+    // rate with which the attitude moved over it): rotate over the tick, then apply the specific force in
+    // the frame at its end.
     const Mat3 R0 = m.R;
-    m.p += m.v * dt + a * 0.5 * dt * dt;
-    m.v += a * dt;
     m.R = m.R * expSO3(w * dt);
     {  // keep R orthonormal
       Eigen::Quaterniond qr(m.R);
       m.R = qr.normalized().toRotationMatrix();
     }
+    const Vec3 fw = imu_ok ? Vec3(m.R * fb) : Vec3(0, 0, config_.gravity);
+    const Vec3 a = fw - Vec3(0, 0, config_.gravity);
+    m.p += m.v * dt + a * 0.5 * dt * dt;
+    m.v += a * dt;
     // covariance: F = I + E with E non-zero in six 3x3 blocks of the first 15 rows (p,v dt I; p,theta and
     // v,theta from the specific force; p,b_a and v,b_a; theta,b_g). F P F^T = (P + E P) + (P + E P) E^T,
     // applied in place by block rows, then block columns, in an order that reads each source block before
@@ -340,7 +342,7 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
     const double dt2 = 0.5 * dt * dt;
     const Mat3 Sf = imu_ok ? hat(fw) : Mat3::Zero();  // without IMU the velocity does not depend on R
     const Mat3 Apt = -dt2 * Sf, Avt = -dt * Sf;
-    const Mat3 Apb = -dt2 * R0, Avb = -dt * R0, Atg = -dt * R0;
+    const Mat3 Apb = -dt2 * m.R, Avb = -dt * m.R, Atg = -dt * R0;
     P.middleRows<3>(kP) += dt * P.middleRows<3>(kV);
     P.middleRows<3>(kP).noalias() += Apt * P.middleRows<3>(kT);
     if (imu_ok) P.middleRows<3>(kP).noalias() += Apb * P.middleRows<3>(kBa);

@@ -1,6 +1,7 @@
 // StateEstimator against an independent synthetic truth: an analytic body motion (position and roll,
-// pitch, yaw as smooth functions of time), the IMU sampled from it (body rate by central differences of
-// the rotation, specific force from the analytic acceleration) with the noise and biases the test injects,
+// pitch, yaw as smooth functions of time), the IMU sampled from it as the simulator samples it (over each
+// tick: the mean body rate from the rotation, the specific force from the velocity change) with the noise
+// and biases the test injects,
 // and the encoder angles by IK of feet held fixed in the world (LegKinematics::inverse), quantised to 14
 // bits. The filter only sees SensorData and the stance flags.
 #include "hexapod_control/leg_kinematics.h"
@@ -38,13 +39,11 @@ struct Wave {
   double c = 0, A = 0, w = 1;
   double x(double tau) const { return tau > 0 ? c + A * (1 - std::cos(w * tau)) : c; }
   double xd(double tau) const { return tau > 0 ? A * w * std::sin(w * tau) : 0; }
-  double xdd(double tau) const { return tau > 0 ? A * w * w * std::cos(w * tau) : 0; }
 };
 
 struct Truth {
-  Vector3d p, v, a;  // odom
-  Matrix3d R;        // base_link -> odom
-  Vector3d omega_b;  // base_link
+  Vector3d p, v;  // odom
+  Matrix3d R;     // base_link -> odom
 };
 
 Matrix3d rpy(double r, double p, double y) {
@@ -94,10 +93,6 @@ struct Scenario {
     if (!walk || tau <= 0) return 0;
     return tau < ramp ? vx * (1 - std::cos(kPi * tau / ramp)) / 2 : vx;
   }
-  double xAcc(double tau) const {
-    if (!walk || tau <= 0 || tau >= ramp) return 0;
-    return vx * kPi / (2 * ramp) * std::sin(kPi * tau / ramp);
-  }
   Matrix3d rot(double t) const {
     const double tau = walk ? t - t_walk : -1;
     return rpy(roll.x(tau), pitch.x(tau), yaw.x(tau) + yaw_rate_always * t);
@@ -107,10 +102,7 @@ struct Scenario {
     Truth s;
     s.p = Vector3d(xPos(tau), y.x(tau), z.x(tau));
     s.v = Vector3d(xVel(tau), y.xd(tau), z.xd(tau));
-    s.a = Vector3d(xAcc(tau), y.xdd(tau), z.xdd(tau));
     s.R = rot(t);
-    const double h = 1e-5;
-    s.omega_b = logSO3(rot(t - h).transpose() * rot(t + h)) / (2 * h);
     return s;
   }
   /// Tripod phase: -1 standing (all feet down), else 0 / 1 = group in stance.
@@ -211,8 +203,11 @@ class Sim {
     if (sc_.glitch_joint >= 0 && std::abs(t - sc_.glitch_time) < kDt / 2) s.q[sc_.glitch_joint] += 0.5;
     const double sg = sc_.gyro_density / std::sqrt(kDt), sa = sc_.accel_density / std::sqrt(kDt);
     s.imu_valid = true;
-    s.gyro = truth_.omega_b + sc_.gyro_bias + sg * Vector3d(n01(rng_), n01(rng_), n01(rng_));
-    s.accel = truth_.R.transpose() * (truth_.a + Vector3d(0, 0, 9.81)) + sc_.accel_bias +
+    // IMU samples as the simulator's: the means over the tick that ends now (the rotation and the velocity
+    // change over the tick), the specific force in the body frame at its end
+    const Truth before = sc_.truth(t - kDt);
+    s.gyro = logSO3(before.R.transpose() * truth_.R) / kDt + sc_.gyro_bias + sg * Vector3d(n01(rng_), n01(rng_), n01(rng_));
+    s.accel = truth_.R.transpose() * ((truth_.v - before.v) / kDt + Vector3d(0, 0, 9.81)) + sc_.accel_bias +
               sa * Vector3d(n01(rng_), n01(rng_), n01(rng_));
     if (std::abs(t - sc_.nan_imu_time) < kDt / 2) s.gyro.x() = std::numeric_limits<double>::quiet_NaN();
     if (sc_.imu_gap_start >= 0 && t > sc_.imu_gap_start && t <= sc_.imu_gap_start + sc_.imu_gap) {
@@ -565,4 +560,25 @@ TEST(StateEstimator, LateTouchdownSettles) {
               settled.z_err_end, raw.z_err_end, settled.pos_err_end, raw.pos_err_end);
   EXPECT_LT(settled.z_err_end, 0.005);
   EXPECT_LT(settled.z_err_end, 0.5 * raw.z_err_end);
+}
+
+TEST(StateEstimator, CourseLengthWalkWithinDriftGoals) {
+  // the course: 4.5 m, here at 0.1 m/s (45 s of walking), biases at the top of the realistic range
+  Scenario sc = walkScenario();
+  sc.vx = 0.1;
+  sc.gyro_bias = Vector3d(0.005, -0.005, 0.005);  // 0.3 deg/s per axis
+  const auto cfg = realisticConfig();            // defaults: kinematic_sigma 3 mm, encoder 4e-4 rad
+  for (unsigned seed : {31u, 32u}) {
+    const WalkResult r = walk(sc, cfg, seed, sc.t_walk + 45.0 + sc.ramp / 2);
+    std::printf("course seed %u: %.2f m walked, drift %.4f m (%.2f %%), yaw %.3f deg, rp_rms %.3f deg, vel_rms "
+                "%.4f m/s, z %.4f m, NEES %.2f\n",
+                seed, r.dist, r.pos_err_end, 100 * r.pos_err_end / r.dist, r.yaw_err_end, r.rp_rms, r.vel_rms,
+                r.z_err_end, r.nees_mean);
+    EXPECT_GT(r.dist, 4.4);
+    EXPECT_LT(r.pos_err_end, 0.045);
+    EXPECT_LT(r.yaw_err_end, 1.0);
+    EXPECT_LT(r.rp_rms, 0.5);
+    EXPECT_LT(r.vel_rms, 0.03);
+    EXPECT_LT(r.z_err_end, 0.02);
+  }
 }
