@@ -1,5 +1,5 @@
 // hexapod_estimation_bench: StateEstimator::update() time on a synthetic walk (no simulator): the body
-// moves forward with small oscillations over feet held in the world; the IMU carries the realistic noise
+// moves forward with small oscillations over feet on the ground (rolling without slipping); the IMU carries the realistic noise
 // (BMI088-class densities) and a gyro bias, the encoders are the IK of the feet quantised to 14 bits. Two
 // cases: a tripod gait (3 stance feet, alternating every 0.3 s) and all six feet in stance (the body sways
 // over them). Prints `BENCH estimation.update median_us=... p99_us=...` (the worse of the two cases) with
@@ -29,31 +29,34 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kStance = 0.3;  // [s]
 
 struct Pose {
-  Vector3d p, a;
+  Vector3d p;
   Matrix3d R;
 };
 /// Body pose at t: forward at vx (tripod) or swaying in place (six feet), roll/pitch/yaw oscillations.
 Pose pose(double t, bool walk) {
+  // every term starts at rest at t = 0 (the estimator initialised standing still)
   Pose s;
-  const double w = 2 * kPi / 0.6;
+  const double w = 2 * kPi / 0.6, tau = 0.3;
+  auto c = [t](double A, double f) { return A * (1 - std::cos(f * t)); };     // position
   if (walk) {
-    s.p = Vector3d(0.2 * t, 0.01 * std::sin(w * t), 0.25 + 0.005 * std::sin(2 * w * t));
-    s.a = Vector3d(0, -0.01 * w * w * std::sin(w * t), -0.005 * 4 * w * w * std::sin(2 * w * t));
+    s.p = Vector3d(0.2 * (t - tau * (1 - std::exp(-t / tau))), c(0.01, w), 0.25 + c(0.005, 2 * w));
   } else {
-    s.p = Vector3d(0.03 * std::sin(w * t), 0.02 * std::sin(0.5 * w * t), 0.25 + 0.01 * std::sin(w * t));
-    s.a = Vector3d(-0.03 * w * w * std::sin(w * t), -0.02 * 0.25 * w * w * std::sin(0.5 * w * t),
-                   -0.01 * w * w * std::sin(w * t));
+    s.p = Vector3d(c(0.03, w), c(0.02, 0.5 * w), 0.25 + c(0.01, w));
   }
-  s.R = (Eigen::AngleAxisd(0.05 * std::sin(0.5 * w * t), Vector3d::UnitZ()) *
-         Eigen::AngleAxisd(0.015 * std::sin(2 * w * t), Vector3d::UnitY()) *
-         Eigen::AngleAxisd(0.02 * std::sin(w * t), Vector3d::UnitX()))
+  s.R = (Eigen::AngleAxisd(c(0.05, 0.5 * w), Vector3d::UnitZ()) * Eigen::AngleAxisd(c(0.015, 2 * w), Vector3d::UnitY()) *
+         Eigen::AngleAxisd(c(0.02, w), Vector3d::UnitX()))
             .toRotationMatrix();
   return s;
 }
-Vector3d bodyRate(double t, bool walk) {
-  const double h = 1e-5;
-  const Eigen::AngleAxisd aa(pose(t - h, walk).R.transpose() * pose(t + h, walk).R);
-  return aa.angle() * aa.axis() / (2 * h);
+/// The IMU sample of the tick ending at t, as the simulator gives it: the mean body rate over the tick and
+/// the specific force from the velocity change over it, in the body frame at its end (before bias, noise).
+void imuSample(double t, bool walk, Vector3d& gyro, Vector3d& accel) {
+  const Pose b = pose(t, walk), a = pose(t - kDt, walk);
+  const Eigen::AngleAxisd aa(a.R.transpose() * b.R);
+  gyro = aa.angle() * aa.axis() / kDt;
+  const double h = 1e-6;
+  auto vel = [&](double u) { return Vector3d((pose(u + h, walk).p - pose(u - h, walk).p) / (2 * h)); };
+  accel = b.R.transpose() * ((vel(t) - vel(t - kDt)) / kDt + Vector3d(0, 0, 9.81));
 }
 
 struct CaseResult {
@@ -75,7 +78,8 @@ CaseResult runCase(const hexapod_description::RobotDescription& robot, bool trip
   };
   std::vector<Vector3d> foot(n), lift(n), target(n);
   std::vector<double> t_lift(n, 0.0);
-  std::vector<bool> stance(n, true);
+  std::vector<bool> stance(n, true), was_stance(n, false);
+  std::vector<Matrix3d> foot_rot(n, Matrix3d::Identity());
   for (int i = 0; i < n; ++i) foot[i] = nominal(i, 0.0);
 
   std::mt19937 rng(17);
@@ -113,15 +117,24 @@ CaseResult runCase(const hexapod_description::RobotDescription& robot, bool trip
       }
       Vector3d q;
       kin[i].inverse(b.R.transpose() * (w - b.p) - robot.legs[i].hip_position, q);
+      // the sphere foot rolls without slipping: its centre follows the foot's rotation
+      const Matrix3d rf = b.R * Eigen::AngleAxisd(kin[i].mountYaw() + q[0], Vector3d::UnitZ()) *
+                          Eigen::AngleAxisd(q[1] + q[2], robot.legs[i].joints[1].axis.normalized());
+      if (st && was_stance[i]) {
+        const Eigen::AngleAxisd d(rf * foot_rot[i].transpose());
+        foot[i] += robot.legs[i].foot_radius * (d.angle() * d.axis()).cross(Vector3d::UnitZ());
+      }
+      foot_rot[i] = rf;
+      was_stance[i] = st;
       for (int j = 0; j < 3; ++j) s.q[3 * i + j] = std::round(q[j] / step) * step;
     }
     s.tick = k;
     s.stamp = t;
     s.imu_valid = true;
-    s.gyro = (tb > 0 ? bodyRate(tb, tripod) : Vector3d::Zero()) + gyro_bias +
-             sg * Vector3d(n01(rng), n01(rng), n01(rng));
-    s.accel = b.R.transpose() * ((tb > 0 ? b.a : Vector3d::Zero()) + Vector3d(0, 0, 9.81)) +
-              sa * Vector3d(n01(rng), n01(rng), n01(rng));
+    Vector3d gyro = Vector3d::Zero(), accel = b.R.transpose() * Vector3d(0, 0, 9.81);
+    if (tb > kDt) imuSample(tb, tripod, gyro, accel);
+    s.gyro = gyro + gyro_bias + sg * Vector3d(n01(rng), n01(rng), n01(rng));
+    s.accel = accel + sa * Vector3d(n01(rng), n01(rng), n01(rng));
     const auto t0 = Clock::now();
     est.update(s, stance);
     const double dt_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
@@ -146,6 +159,6 @@ int main() {
               std::max(c3.median, c6.median), std::max(c3.p99, c6.p99), c3.median, c3.p99, c6.median, c6.p99,
               c3.ticks + c6.ticks);
   std::printf("BENCH estimation.synthetic_walk pos_err_m=%.4f yaw_err_deg=%.3f distance_m=%.2f\n", c3.pos_err,
-              std::abs(c3.yaw_err_deg), 0.2 * ticks * kDt);
+              std::abs(c3.yaw_err_deg), pose(ticks * kDt, true).p.x());
   return 0;
 }

@@ -1,6 +1,7 @@
 // StateEstimator against an independent synthetic truth: an analytic body motion (position and roll,
-// pitch, yaw as smooth functions of time), the IMU sampled from it (body rate by central differences of
-// the rotation, specific force from the analytic acceleration) with the noise and biases the test injects,
+// pitch, yaw as smooth functions of time), the IMU sampled from it as the simulator samples it (over each
+// tick: the mean body rate from the rotation, the specific force from the velocity change) with the noise
+// and biases the test injects,
 // and the encoder angles by IK of feet held fixed in the world (LegKinematics::inverse), quantised to 14
 // bits. The filter only sees SensorData and the stance flags.
 #include "hexapod_control/leg_kinematics.h"
@@ -38,13 +39,11 @@ struct Wave {
   double c = 0, A = 0, w = 1;
   double x(double tau) const { return tau > 0 ? c + A * (1 - std::cos(w * tau)) : c; }
   double xd(double tau) const { return tau > 0 ? A * w * std::sin(w * tau) : 0; }
-  double xdd(double tau) const { return tau > 0 ? A * w * w * std::cos(w * tau) : 0; }
 };
 
 struct Truth {
-  Vector3d p, v, a;  // odom
-  Matrix3d R;        // base_link -> odom
-  Vector3d omega_b;  // base_link
+  Vector3d p, v;  // odom
+  Matrix3d R;     // base_link -> odom
 };
 
 Matrix3d rpy(double r, double p, double y) {
@@ -71,11 +70,15 @@ struct Scenario {
   double gyro_density = kGyroDensity, accel_density = kAccelDensity;
   double foot_noise = 0.0;  ///< [m] white kinematic model error added to each foot point before IK
   bool quantise = true;
+  /// The sphere feet roll on the ground without slipping (as in the simulator): a stance foot's centre moves
+  /// by r (dphi x z) when the foot (rigid with the shank) turns by dphi in the world.
+  bool rolling = true;
   bool walk = true;
   // faults
   int slip_leg = -1;
   double slip_start = 0, slip_duration = 0.1;
   Vector3d slip{0.05, 0, 0};
+  double late_touchdown = 0.0;  ///< [s] the stance flag rises this long before the foot lands (1 cm higher)
   int glitch_joint = -1;
   double glitch_time = 0;
   double nan_imu_time = -1;
@@ -90,10 +93,6 @@ struct Scenario {
     if (!walk || tau <= 0) return 0;
     return tau < ramp ? vx * (1 - std::cos(kPi * tau / ramp)) / 2 : vx;
   }
-  double xAcc(double tau) const {
-    if (!walk || tau <= 0 || tau >= ramp) return 0;
-    return vx * kPi / (2 * ramp) * std::sin(kPi * tau / ramp);
-  }
   Matrix3d rot(double t) const {
     const double tau = walk ? t - t_walk : -1;
     return rpy(roll.x(tau), pitch.x(tau), yaw.x(tau) + yaw_rate_always * t);
@@ -103,10 +102,7 @@ struct Scenario {
     Truth s;
     s.p = Vector3d(xPos(tau), y.x(tau), z.x(tau));
     s.v = Vector3d(xVel(tau), y.xd(tau), z.xd(tau));
-    s.a = Vector3d(xAcc(tau), y.xdd(tau), z.xdd(tau));
     s.R = rot(t);
-    const double h = 1e-5;
-    s.omega_b = logSO3(rot(t - h).transpose() * rot(t + h)) / (2 * h);
     return s;
   }
   /// Tripod phase: -1 standing (all feet down), else 0 / 1 = group in stance.
@@ -126,6 +122,9 @@ class Sim {
     lift_.resize(n);
     target_.resize(n);
     t_lift_.assign(n, 0.0);
+    t_down_.assign(n, -1.0);
+    foot_rot_.resize(n);
+    was_stance_.assign(n, false);
     stance_.assign(n, true);
     for (int i = 0; i < n; ++i) foot_[i] = nominalFoot(i, sc_.truth(0));
   }
@@ -148,7 +147,10 @@ class Sim {
       const bool in_a = std::find(robot().tripod_groups[0].begin(), robot().tripod_groups[0].end(), i) !=
                         robot().tripod_groups[0].end();
       const bool st = ph < 0 || (ph == 0) == in_a;
-      if (st && !stance_[i]) foot_[i] = nominalFoot(i, sc_.truth(t + sc_.stance_time / 2));
+      if (st && !stance_[i]) {
+        foot_[i] = nominalFoot(i, sc_.truth(t + sc_.stance_time / 2));
+        t_down_[i] = t;
+      }
       if (!st && stance_[i]) {  // lift-off: swing to the next foothold (continuous joint angles)
         lift_[i] = foot_[i];
         target_[i] = nominalFoot(i, sc_.truth(t + 1.5 * sc_.stance_time));
@@ -170,8 +172,12 @@ class Sim {
     for (int i = 0; i < n; ++i) {
       const auto& leg = robot().legs[i];
       Vector3d fb;  // foot centre in base_link
-      if (stance_[i])
-        fb = truth_.R.transpose() * (foot_[i] - truth_.p);
+      if (stance_[i]) {
+        Vector3d w = foot_[i];
+        const double since = t - t_down_[i];
+        if (since < sc_.late_touchdown) w.z() += 0.01 * (1.0 - since / sc_.late_touchdown);
+        fb = truth_.R.transpose() * (w - truth_.p);
+      }
       else {
         const double u = std::min((t - t_lift_[i]) / sc_.stance_time, 1.0);
         const Vector3d w = lift_[i] + u * (target_[i] - lift_[i]) + Vector3d(0, 0, 0.05 * std::sin(kPi * u));
@@ -180,14 +186,28 @@ class Sim {
       fb += sc_.foot_noise * Vector3d(n01(rng_), n01(rng_), n01(rng_));
       Vector3d q;
       kin_[i].inverse(fb - leg.hip_position, q);
+      if (sc_.rolling) {
+        // foot orientation: hip yaw about z, then the two pitch joints about the thigh joint's axis
+        const Matrix3d rf = truth_.R * Eigen::AngleAxisd(kin_[i].mountYaw() + q[0], Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(q[1] + q[2], leg.joints[1].axis.normalized());
+        if (stance_[i] && was_stance_[i]) {
+          const Vector3d dphi = logSO3(rf * foot_rot_[i].transpose());
+          foot_[i] += leg.foot_radius * dphi.cross(Vector3d::UnitZ());
+        }
+        foot_rot_[i] = rf;
+      }
+      was_stance_[i] = stance_[i];
       for (int j = 0; j < 3; ++j)
         s.q[3 * i + j] = sc_.quantise ? std::round(q[j] / kEncoderStep) * kEncoderStep : q[j];
     }
     if (sc_.glitch_joint >= 0 && std::abs(t - sc_.glitch_time) < kDt / 2) s.q[sc_.glitch_joint] += 0.5;
     const double sg = sc_.gyro_density / std::sqrt(kDt), sa = sc_.accel_density / std::sqrt(kDt);
     s.imu_valid = true;
-    s.gyro = truth_.omega_b + sc_.gyro_bias + sg * Vector3d(n01(rng_), n01(rng_), n01(rng_));
-    s.accel = truth_.R.transpose() * (truth_.a + Vector3d(0, 0, 9.81)) + sc_.accel_bias +
+    // IMU samples as the simulator's: the means over the tick that ends now (the rotation and the velocity
+    // change over the tick), the specific force in the body frame at its end
+    const Truth before = sc_.truth(t - kDt);
+    s.gyro = logSO3(before.R.transpose() * truth_.R) / kDt + sc_.gyro_bias + sg * Vector3d(n01(rng_), n01(rng_), n01(rng_));
+    s.accel = truth_.R.transpose() * ((truth_.v - before.v) / kDt + Vector3d(0, 0, 9.81)) + sc_.accel_bias +
               sa * Vector3d(n01(rng_), n01(rng_), n01(rng_));
     if (std::abs(t - sc_.nan_imu_time) < kDt / 2) s.gyro.x() = std::numeric_limits<double>::quiet_NaN();
     if (sc_.imu_gap_start >= 0 && t > sc_.imu_gap_start && t <= sc_.imu_gap_start + sc_.imu_gap) {
@@ -218,7 +238,9 @@ class Sim {
   std::mt19937 rng_;
   std::vector<LegKinematics> kin_;
   std::vector<Vector3d> foot_, lift_, target_;  ///< world feet; swing start and end
-  std::vector<double> t_lift_;
+  std::vector<double> t_lift_, t_down_;
+  std::vector<Matrix3d> foot_rot_;
+  std::vector<bool> was_stance_;
   std::vector<bool> stance_;
   Truth truth_;
   long k_ = 0;
@@ -510,4 +532,53 @@ TEST(StateEstimator, NonFiniteEncoderDropped) {
   run(sim, est, sc.t_walk + 1.0);
   EXPECT_TRUE(est.estimate().position.allFinite());
   EXPECT_LT(errors(est, sim.truth()).p.norm(), 0.01);
+}
+
+TEST(StateEstimator, RollingFeetAreModelled) {
+  // the synthetic feet roll (Scenario::rolling); taking their centres as fixed drifts by the rolling
+  const Scenario sc = walkScenario();
+  auto cfg = realisticConfig();
+  cfg.kinematic_sigma = 1.5e-3;
+  const WalkResult rolling = walk(sc, cfg, 21, 12.0);
+  cfg.foot_rolling = false;
+  const WalkResult fixed = walk(sc, cfg, 21, 12.0);
+  std::printf("rolling feet: drift %.4f m modelled, %.4f m with fixed centres (%.2f m walked)\n", rolling.pos_err_end,
+              fixed.pos_err_end, rolling.dist);
+  EXPECT_LT(rolling.pos_err_end, 0.005 * rolling.dist);
+  EXPECT_GT(fixed.pos_err_end, 4.0 * rolling.pos_err_end);
+}
+
+TEST(StateEstimator, LateTouchdownSettles) {
+  // the stance flag rises 8 ms before the foot lands (it is still 1 cm up and descending)
+  Scenario sc = walkScenario();
+  sc.late_touchdown = 0.008;
+  auto cfg = realisticConfig();
+  const WalkResult settled = walk(sc, cfg, 23, 8.0);
+  cfg.touchdown_settle = 0.0;
+  const WalkResult raw = walk(sc, cfg, 23, 8.0);
+  std::printf("late touchdown: z error %.4f m with touchdown_settle, %.4f m without; pos %.4f / %.4f m\n",
+              settled.z_err_end, raw.z_err_end, settled.pos_err_end, raw.pos_err_end);
+  EXPECT_LT(settled.z_err_end, 0.005);
+  EXPECT_LT(settled.z_err_end, 0.5 * raw.z_err_end);
+}
+
+TEST(StateEstimator, CourseLengthWalkWithinDriftGoals) {
+  // the course: 4.5 m, here at 0.1 m/s (45 s of walking), biases at the top of the realistic range
+  Scenario sc = walkScenario();
+  sc.vx = 0.1;
+  sc.gyro_bias = Vector3d(0.005, -0.005, 0.005);  // 0.3 deg/s per axis
+  const auto cfg = realisticConfig();            // defaults: kinematic_sigma 3 mm, encoder 4e-4 rad
+  for (unsigned seed : {31u, 32u}) {
+    const WalkResult r = walk(sc, cfg, seed, sc.t_walk + 45.0 + sc.ramp / 2);
+    std::printf("course seed %u: %.2f m walked, drift %.4f m (%.2f %%), yaw %.3f deg, rp_rms %.3f deg, vel_rms "
+                "%.4f m/s, z %.4f m, NEES %.2f\n",
+                seed, r.dist, r.pos_err_end, 100 * r.pos_err_end / r.dist, r.yaw_err_end, r.rp_rms, r.vel_rms,
+                r.z_err_end, r.nees_mean);
+    EXPECT_GT(r.dist, 4.4);
+    EXPECT_LT(r.pos_err_end, 0.045);
+    EXPECT_LT(r.yaw_err_end, 1.0);
+    EXPECT_LT(r.rp_rms, 0.5);
+    EXPECT_LT(r.vel_rms, 0.03);
+    EXPECT_LT(r.z_err_end, 0.02);
+  }
 }
