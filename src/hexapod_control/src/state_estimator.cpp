@@ -445,7 +445,7 @@ void StateEstimator::update(const SensorData& s, const std::vector<bool>& stance
     m.rejects[i] = 0;
     const Eigen::Matrix<double, kN, 3> K = PHt * Si;
     const VecN dx = PHt * Sir;
-    P.noalias() -= K * PHt.transpose();
+    for (int c = 0; c < 3; ++c) P.noalias() -= K.col(c) * PHt.col(c).transpose();  // rank 3: no GEMM packing
     // inject
     m.p += dx.segment<3>(kP);
     m.v += dx.segment<3>(kV);
