@@ -2,23 +2,32 @@
 //
 // Nominal state: p, v (odom), R (base_link -> odom), b_a, b_g (base_link), f_i (odom, one per leg).
 // Error state (kN = 15 + 3 kMaxLegs): [dp, dv, dtheta, db_a, db_g, df_0 .. df_5], the attitude error in
-// odom axes: R = Exp(dtheta) R_hat.
+// odom axes: R = Exp(dtheta) R_hat. A robot with fewer legs leaves the last foot blocks unused (zero).
 //
-// Prediction (every tick): strapdown of the bias-corrected gyro and accelerometer, gravity along -z of
-// odom. Only the first 15 rows of the transition matrix differ from identity, so the covariance is
-// propagated by blocks (P11 = F P11 F^T, P12 = F P12, the foot block unchanged but for its random walk).
-// Without IMU samples the body propagates at constant velocity and the last body rate, with a large
-// process noise, and the stance feet carry the estimate (leg odometry).
+// Prediction (every tick, dt from the stamps, at most kMaxDt): strapdown of the bias-corrected gyro and
+// accelerometer, gravity along -z of odom. An IMU sample is the mean over the tick that ends at its stamp
+// (the simulator's IMU: velocity change over the tick, in the body frame at its end), so the attitude is
+// rotated first and the specific force applied in the frame at the tick's end. The transition F = I + E has
+// E non-zero in six 3x3 blocks of the first 15 rows; F P F^T is applied in place by block rows and block
+// columns. Without IMU samples the body keeps its velocity and last body rate with a large process noise,
+// and the stance feet carry the estimate (leg odometry); status kNoImu after imu_timeout.
 //
 // Update (every stance foot, sequentially): z = hip_i + FK(q_i) = R^T (f_i - p) + noise, its covariance
 // J diag(encoder_sigma^2) J^T + kinematic_sigma^2 I. A residual beyond the chi^2(3) gate `slip_gate` is
 // rejected (slip or bad reading); after two consecutive rejections the foot is re-anchored at its
-// kinematic position. With foot_rolling, the sphere foot rolls without slipping: the foot state is the
-// centre at anchoring and the measurement adds the rolling displacement r (phi x z) of the centre, phi the
-// foot's rotation in odom since then (a 2 cm foot turning 0.15 rad per stance moves its centre 3 mm). A
-// foot entering stance is anchored (state augmentation with the correct cross covariance with p and theta,
-// so anchoring gives no spurious information), and anchored again every tick for touchdown_settle: the
-// impact and the settling of the foot give no information.
+// kinematic position. An encoder reading that jumped further than the joint's velocity limit allows is
+// dropped before (counted as encoder_rejected), so a one-sample glitch never reaches the gate. With
+// foot_rolling, the sphere foot rolls without slipping: the foot state is the centre at anchoring and the
+// measurement adds the rolling displacement r (phi x z) of the centre, phi the foot's rotation in odom since
+// then (a 2 cm foot turning 0.15 rad per stance moves its centre 3 mm). A foot entering stance is anchored
+// (state augmentation with the correct cross covariance with p and theta, so anchoring gives no spurious
+// information), and anchored again every tick for touchdown_settle: the impact and the settling of the foot
+// give no information.
+//
+// Start-up: over init_duration of standing still, the gyro mean gives b_g, the accelerometer mean gives roll
+// and pitch (and b_a along gravity, the only observable part); yaw = 0, x = y = 0, z puts the ground under
+// the stance feet (centre minus radius) at 0. The initial covariance couples the tilt with the horizontal
+// accelerometer bias (the mean specific force fixes only their combination).
 #include "hexapod_control/state_estimator.h"
 
 #include <hexapod_description/validation.h>

@@ -1,9 +1,9 @@
 // StateEstimator against an independent synthetic truth: an analytic body motion (position and roll,
 // pitch, yaw as smooth functions of time), the IMU sampled from it as the simulator samples it (over each
 // tick: the mean body rate from the rotation, the specific force from the velocity change) with the noise
-// and biases the test injects,
-// and the encoder angles by IK of feet held fixed in the world (LegKinematics::inverse), quantised to 14
-// bits. The filter only sees SensorData and the stance flags.
+// and biases the test injects, and the encoder angles by IK (LegKinematics::inverse) of the feet on the
+// ground, which roll without slipping, quantised to 14 bits. The filter only sees SensorData and the stance
+// flags.
 #include "hexapod_control/leg_kinematics.h"
 #include "hexapod_control/state_estimator.h"
 #include "test_robot.h"
