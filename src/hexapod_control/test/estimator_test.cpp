@@ -16,6 +16,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 using hexapod_control::LegKinematics;
@@ -296,6 +298,49 @@ TEST(StateEstimator, ConfigValidationNamesTheField) {
   c.gyro_noise_density = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(c.validate(), hexapod_description::ParameterError);
   EXPECT_THROW(StateEstimator(robot(), c), hexapod_description::ParameterError);
+}
+
+TEST(StateEstimator, EveryConfigFieldIsRangeChecked) {
+  using C = StateEstimator::Config;
+  const std::vector<std::pair<double C::*, std::string>> fields = {
+      {&C::gyro_noise_density, "gyro_noise_density"}, {&C::accel_noise_density, "accel_noise_density"},
+      {&C::gyro_bias_walk, "gyro_bias_walk"},         {&C::accel_bias_walk, "accel_bias_walk"},
+      {&C::foot_walk, "foot_walk"},                   {&C::encoder_sigma, "encoder_sigma"},
+      {&C::kinematic_sigma, "kinematic_sigma"},       {&C::slip_gate, "slip_gate"},
+      {&C::init_duration, "init_duration"},           {&C::init_max_rate, "init_max_rate"},
+      {&C::imu_timeout, "imu_timeout"},               {&C::initial_gyro_bias_sigma, "initial_gyro_bias_sigma"},
+      {&C::initial_accel_bias_sigma, "initial_accel_bias_sigma"}, {&C::gravity, "gravity"},
+      {&C::touchdown_settle, "touchdown_settle"}};
+  for (const auto& [field, name] : fields) {
+    for (const double bad : {std::numeric_limits<double>::quiet_NaN(), -1.0, 1e6}) {
+      C c;
+      c.*field = bad;
+      try {
+        c.validate();
+        ADD_FAILURE() << name << " = " << bad << " accepted";
+      } catch (const hexapod_description::ParameterError& e) {
+        EXPECT_EQ(e.name(), "estimator." + name);
+      }
+    }
+  }
+}
+
+TEST(StateEstimator, ShortStanceVectorAndResetReinitialise) {
+  Scenario sc;
+  sc.walk = false;
+  Sim sim(sc, 19);
+  StateEstimator est(robot(), realisticConfig());
+  run(sim, est, 1.0);
+  ASSERT_TRUE(est.ready());
+  // a stance vector shorter than the legs: the missing legs are taken as swinging, nothing breaks
+  for (int k = 0; k < 50; ++k) est.update(sim.step(), std::vector<bool>{true, true, true});
+  EXPECT_TRUE(est.estimate().position.allFinite());
+  EXPECT_LT(errors(est, sim.truth()).p.norm(), 5e-3);
+  est.reset();
+  EXPECT_EQ(est.status(), StateEstimator::Status::kInitialising);
+  run(sim, est, 2.0);
+  EXPECT_EQ(est.status(), StateEstimator::Status::kReady);
+  EXPECT_LT(errors(est, sim.truth()).p.norm(), 5e-3);
 }
 
 TEST(StateEstimator, InitialisesOnGravityAndGyroMean) {
