@@ -67,6 +67,7 @@ Controller::Controller(const hexapod_description::RobotDescription& robot, const
   stand_start_.assign(n, Eigen::Vector3d::Zero());
   q_.assign(n, Eigen::Vector3d::Zero());
   stance_.assign(n, true);
+  switch_off_time_.assign(n, 1e9);
 }
 
 Eigen::Vector3d Controller::nominalFoot(int leg) const {
@@ -84,6 +85,7 @@ SensorData Controller::nominalStandingSensors(double normal_force) const {
   s.tau.setZero(robot_.numJoints());
   s.imu_valid = true;
   s.accel = Eigen::Vector3d(0, 0, config_.estimator.gravity);  // at rest, level: the specific force is up
+  s.foot_switch.assign(robot_.numLegs(), 1);
   for (int i = 0; i < robot_.numLegs(); ++i) {
     Eigen::Vector3d q;
     kin_[i].inverse(nominalFoot(i) - robot_.legs[i].hip_position, q);
@@ -232,6 +234,7 @@ void Controller::restart() {
   if (mode_ != Mode::kDamping) mode_ = Mode::kIdle;
   estimator_.reset();
   contacts_.reset();
+  std::fill(switch_off_time_.begin(), switch_off_time_.end(), 1e9);
   q_hold_.resize(0);
   have_t_ = false;
 }
@@ -263,9 +266,23 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     qd[i] = have_qd ? Eigen::Vector3d(m.qd.segment<3>(3 * i)) : Eigen::Vector3d::Zero();
     if (!qd[i].allFinite()) qd[i].setZero();
   }
-  // Contacts from the joint torques, with the attitude of the last estimate.
-  if (m.tau.size() == nj) contacts_.update(kin_, q_last_, m.tau, estimator_.estimate().rotation, dt);
-  for (int i = 0; i < n; ++i) legs_[i].contact = contacts_.contact(i);
+  // Contacts: the foot switches when the robot has them, else estimated from the joint torques (with the
+  // attitude of the last estimate).
+  use_switches_ = static_cast<int>(m.foot_switch.size()) == n;
+  if (use_switches_) {
+    for (int i = 0; i < n; ++i) {
+      if (m.foot_switch[i]) {
+        legs_[i].contact = true;
+        switch_off_time_[i] = 0.0;
+      } else {
+        switch_off_time_[i] += dt;
+        if (switch_off_time_[i] >= config_.contact.debounce) legs_[i].contact = false;
+      }
+    }
+  } else {
+    if (m.tau.size() == nj) contacts_.update(kin_, q_last_, m.tau, estimator_.estimate().rotation, dt);
+    for (int i = 0; i < n; ++i) legs_[i].contact = contacts_.contact(i);
+  }
   // The estimator takes the support legs as fixed (all six until the gait lifts some).
   for (int i = 0; i < n; ++i) stance_[i] = legs_[i].mode == LegMode::kStance;
   estimator_.update(m, stance_);
@@ -352,8 +369,9 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     }
     const bool late = l.mode == LegMode::kSearch ||
                       (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
-    // the ground holds the foot above where the swing wants it (the reference of the last tick)
-    const bool blocked = l.foot.z() - l.swing_reference.z() >= config_.touchdown_block_margin;
+    // From torques only: the ground must also hold the foot above where the swing wants it (the reference of
+    // the last tick); a switch needs no such check.
+    const bool blocked = use_switches_ || l.foot.z() - l.swing_reference.z() >= config_.touchdown_block_margin;
     if (late && l.contact && blocked) {
       l.mode = LegMode::kStance;
       l.target = l.foot;

@@ -115,6 +115,7 @@ class FakeSim {
     if (glitch_joint >= 0) low.joints.position[glitch_joint] += glitch;
     low.joints.velocity.assign(q_.size(), 0.0);
     low.joints.effort.assign(tau_.begin(), tau_.end());
+    low.foot_switch.assign(robot_.numLegs(), true);
     low.imu.header.stamp = imu == Imu::kStale ? ros::Time(1.0) : stamp;  // a driver repeating its last sample
     low.imu.header.frame_id = "base_link";
     low.imu.orientation.w = 1.0;

@@ -36,6 +36,7 @@ TEST(Controller, HoldsTheJointsUntilTheEstimatorIsReady) {
   Controller::Config cfg;
   Controller c(hexapod_control::test::robot(), cfg);
   SensorData s = nominalState(c);
+  s.foot_switch.clear();  // no foot switches: contact from the joint torques
   const Eigen::VectorXd q0 = s.q;
   double t = 0.0;
   const auto cmd = feed(c, s, t, 0.5 * cfg.estimator.init_duration);
@@ -47,6 +48,7 @@ TEST(Controller, HoldsTheJointsUntilTheEstimatorIsReady) {
   EXPECT_TRUE(c.estimator().ready());
   EXPECT_EQ(c.mode(), Controller::Mode::kStandingUp);
   // every foot carries 40 N in nominalStandingSensors(): the torque-based detector sees all six in contact
+  EXPECT_FALSE(c.usesFootSwitches());
   for (const auto& l : c.legs()) EXPECT_TRUE(l.contact);
   // the estimate: level, at the origin, the body at its nominal height above the ground under the feet
   EXPECT_NEAR(c.bodyEstimate().position.head<2>().norm(), 0.0, 1e-3);
@@ -213,4 +215,20 @@ TEST(Controller, NonFiniteJointReadingKeepsTheLastValue) {
   EXPECT_TRUE(cmd.effort.allFinite());
   EXPECT_LT((cmd.position - before.position).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_TRUE(c.bodyEstimate().position.allFinite());
+}
+
+TEST(Controller, FootSwitchesDecideContactWhenPresent) {
+  Controller::Config cfg;
+  Controller c(hexapod_control::test::robot(), cfg);
+  SensorData s = nominalState(c);
+  double t = 0.0;
+  initialise(c, s, t);
+  EXPECT_TRUE(c.usesFootSwitches());
+  for (const auto& l : c.legs()) EXPECT_TRUE(l.contact);
+  s.foot_switch[2] = 0;  // the torques still say 40 N: the switch wins, after the debounce
+  feed(c, s, t, 0.5 * cfg.contact.debounce);
+  EXPECT_TRUE(c.legs()[2].contact);
+  feed(c, s, t, cfg.contact.debounce);
+  EXPECT_FALSE(c.legs()[2].contact);
+  EXPECT_TRUE(c.legs()[1].contact);
 }

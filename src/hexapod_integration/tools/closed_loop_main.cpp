@@ -125,7 +125,8 @@ int main(int argc, char** argv) {
        << c.bodyEstimate().position.transpose() << ' ' << static_cast<int>(c.mode());
     for (int i = 0; i < static_cast<int>(c.legs().size()); ++i) {
       const auto& l = c.legs()[i];
-      tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z() << ' ' << c.contacts().force(i).z();
+      tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z() << ' ' << c.contacts().force(i).z()
+         << ' ' << st.feet[i].in_contact << ' ' << l.swing_phase << ' ' << l.foot.z() - l.swing_reference.z();
     }
     tr << '\n';
   });

@@ -60,6 +60,11 @@ sensors:
       finite_difference_velocity: true  # the driver differentiates its measured angle
       velocity_window_ticks: 4        # (q[k] - q[k-4]) / 4 dt: 0.096 rad/s resolution, 2 ms delay
     effort_noise: 0.02                # 1 sigma, fraction of each joint's effort limit (issue 10: ~2 %)
+    foot_switches:                    # a switch in each foot (microswitch or FSR + comparator)
+      enabled: true                   # false: /low_state carries none (the controller uses joint torques)
+      threshold: 10.0                 # [N] vertical load that presses it
+      noise: 2.0                      # [N] 1 sigma on the load it sees
+      latency_ticks: 3                # force -> bit: debounce filter + sampling + bus, ~3 ms
     actuators:
       time_constant: 0.003            # [s] first-order torque lag (issue 10: ~3 ms)
       delay_ticks: 1                  # one tick of transport delay (issue 10)
@@ -80,6 +85,11 @@ sensors:
       finite_difference_velocity: false
       velocity_window_ticks: 1
     effort_noise: 0.0
+    foot_switches:                    # exact: pressed from 1 N of vertical load, at once
+      enabled: true
+      threshold: 1.0
+      noise: 0.0
+      latency_ticks: 0
     actuators:                        # the torque of Eq. 23 at once, clamped to the URDF limit
       time_constant: 0.0
       delay_ticks: 0

@@ -35,6 +35,12 @@ SensorProfile SensorProfile::realistic() {
   // (0.096 rad/s resolution at 1 kHz instead of 0.38 rad/s for one tick; 2 ms delay).
   p.encoders.velocity_window_ticks = 4;
   p.effort_noise = 0.02;  // issue 10: about 2 % of the limit (current-sensing torque estimate), 1 sigma
+  // A foot switch (microswitch or FSR with a comparator): 10 N trigger force, 2 N of noise on the force it
+  // sees, 3 ms from the force to the bit (debounce filter + 1 kHz sampling + bus), as hobby and research
+  // hexapods with foot contact sensors report.
+  p.foot_switches.threshold = 10.0;
+  p.foot_switches.noise = 2.0;
+  p.foot_switches.latency_ticks = 3;
   p.actuators.time_constant = 0.003;  // issue 10: ~3 ms current-loop + winding torque lag
   p.actuators.delay_ticks = 1;        // issue 10: one tick of bus transport delay
   // Geared BLDC joint of 40-60 N m peak (low-ratio planetary, quasi-direct drive): output-side Coulomb
@@ -63,6 +69,9 @@ void SensorProfile::validate() const {
   v::requireRange("SensorProfile.encoders.bits_per_turn", encoders.bits_per_turn, 0, 32);
   v::requireRange("SensorProfile.encoders.velocity_window_ticks", encoders.velocity_window_ticks, 1, 100, "ticks");
   v::requireRange("SensorProfile.effort_noise", effort_noise, 0.0, 1.0, "fraction of the effort limit");
+  v::requireRange("SensorProfile.foot_switches.threshold", foot_switches.threshold, 0.0, 1e4, "N");
+  v::requireRange("SensorProfile.foot_switches.noise", foot_switches.noise, 0.0, 1e3, "N");
+  v::requireRange("SensorProfile.foot_switches.latency_ticks", foot_switches.latency_ticks, 0, 1000, "ticks");
   actuators.validate();
 }
 
@@ -82,6 +91,7 @@ double SensorModel::accelSigma() const { return profile_.imu.accel_noise_density
 
 void SensorModel::reset() {
   history_.clear();
+  switch_history_.clear();
   ++epoch_;
 }
 
@@ -114,6 +124,21 @@ hexapod_description::SensorData SensorModel::measure(const SimState& truth) {
   d.tau = truth.tau;
   if (profile_.effort_noise > 0)
     for (int i = 0; i < n && i < effort_sigma_.size(); ++i) d.tau[i] += effort_sigma_[i] * gauss_(rng_);
+
+  // foot switches: the vertical part of the normal force (+ noise) against the threshold, latency ticks late
+  if (profile_.foot_switches.enabled) {
+    std::vector<uint8_t> now(truth.feet.size(), 0);
+    for (size_t i = 0; i < truth.feet.size(); ++i) {
+      const auto& f = truth.feet[i];
+      double load = f.in_contact ? f.normal_force * std::max(f.normal.z(), 0.0) : 0.0;
+      if (profile_.foot_switches.noise > 0) load += profile_.foot_switches.noise * gauss_(rng_);
+      now[i] = load >= profile_.foot_switches.threshold ? 1 : 0;
+    }
+    switch_history_.push_back(std::move(now));
+    while (static_cast<int>(switch_history_.size()) > profile_.foot_switches.latency_ticks + 1)
+      switch_history_.pop_front();
+    d.foot_switch = switch_history_.front();
+  }
 
   // IMU: truth + bias + white noise; then the biases walk
   d.imu_valid = true;

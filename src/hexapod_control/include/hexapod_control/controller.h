@@ -109,7 +109,10 @@ class Controller {
   const BodyState& bodyTarget() const { return body_target_; }
   const BodyState& bodyEstimate() const { return estimator_.estimate(); }
   const StateEstimator& estimator() const { return estimator_; }
+  /// The torque-based contact estimate (used when SensorData carries no foot switches).
   const ContactDetector& contacts() const { return contacts_; }
+  /// True when the last tick's contacts came from foot switches.
+  bool usesFootSwitches() const { return use_switches_; }
   const GaitScheduler& gait() const { return gait_; }
   unsigned currentStep() const { return step_id_; }
   int swingGroup() const { return swing_group_; }
@@ -127,7 +130,8 @@ class Controller {
   /// Nominal foot position of a leg in the body frame (Eq. 3's {B}p_hip interpretation) [m].
   Eigen::Vector3d nominalFoot(int leg) const;
   /// What the sensors of a robot standing still in the nominal stance read: nominal joint angles, joint torques
-  /// carrying `normal_force` [N] per foot, the IMU at rest and level (tests, benchmarks).
+  /// carrying `normal_force` [N] per foot, every foot switch pressed, the IMU at rest and level (tests,
+  /// benchmarks).
   SensorData nominalStandingSensors(double normal_force = 40.0) const;
   /// Velocity command after clamping (the last update's).
   const VelocityCommand& clampedCommand() const { return cmd_; }
@@ -162,6 +166,8 @@ class Controller {
   Eigen::VectorXd q_hold_;              // joint angles held while the estimator initialises
   Eigen::VectorXd q_last_;              // last finite joint angles (a non-finite reading keeps these)
   std::vector<bool> stance_;            // scratch: legs the estimator takes as fixed on the ground
+  std::vector<double> switch_off_time_; // per leg: how long its foot switch has been open [s]
+  bool use_switches_ = false;
   std::shared_ptr<const hexapod_description::TerrainGrid> map_;
   double map_stamp_ = -1e9, lift_off_time_ = -1e9;
   std::vector<LegInfo> legs_;

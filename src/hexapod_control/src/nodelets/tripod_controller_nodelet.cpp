@@ -231,6 +231,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       if (u < js.velocity.size()) s.qd[k] = js.velocity[u];
       if (u < js.effort.size()) s.tau[k] = js.effort[u];
     }
+    if (low.foot_switch.size() == static_cast<size_t>(robot_.numLegs()))
+      s.foot_switch.assign(low.foot_switch.begin(), low.foot_switch.end());
     s.gyro = toEigen(low.imu.angular_velocity);
     s.accel = toEigen(low.imu.linear_acceleration);
     const bool finite = s.gyro.allFinite() && s.accel.allFinite();

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 namespace hexapod_description {
 
@@ -32,6 +33,9 @@ struct SensorData {
   bool imu_valid = false;  ///< false: no IMU sample this tick (missing, or rejected as non-finite)
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< angular velocity [rad/s], IMU frame = base_link
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< specific force a - g [m/s^2], base_link
+  /// Foot switches, leg order: 1 = pressed. Empty when the robot has none (the controller then estimates
+  /// contact from the joint torques).
+  std::vector<uint8_t> foot_switch;
 };
 
 /// One actuator command per joint, in the joint order of RobotDescription::jointNames() (paper Eq. 23):

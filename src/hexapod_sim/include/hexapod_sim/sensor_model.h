@@ -49,10 +49,21 @@ struct EncoderModel {
   int velocity_window_ticks = 1;
 };
 
+/// A binary switch in each foot (a microswitch or a thresholded force-sensing resistor): pressed when the
+/// vertical part of the foot's contact normal force, plus Gaussian noise, exceeds `threshold`; reported
+/// `latency_ticks` ticks late (debouncing, sampling, the bus).
+struct FootSwitchModel {
+  bool enabled = true;
+  double threshold = 1.0;  ///< [N]
+  double noise = 0.0;      ///< [N] 1 sigma on the force the switch sees
+  int latency_ticks = 0;   ///< [ticks]
+};
+
 struct SensorProfile {
   std::string name = "ideal";
   ImuModel imu;
   EncoderModel encoders;
+  FootSwitchModel foot_switches;
   double effort_noise = 0.0;  ///< measured-torque noise, 1 sigma, as a fraction of each joint's effort limit
   ActuatorConfig actuators;   ///< copy into SimConfig::actuators
 
@@ -96,6 +107,7 @@ class SensorModel {
   std::normal_distribution<double> gauss_{0.0, 1.0};
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
   std::deque<Eigen::VectorXd> history_;  ///< last measured angles, newest at the back
+  std::deque<std::vector<uint8_t>> switch_history_;  ///< foot switch states of the last ticks (latency)
   uint32_t epoch_ = 0;
 };
 

@@ -307,6 +307,7 @@ class BulletSimNodelet : public nodelet::Nodelet {
     js.position.assign(m.q.data(), m.q.data() + m.q.size());
     js.velocity.assign(m.qd.data(), m.qd.data() + m.qd.size());
     js.effort.assign(m.tau.data(), m.tau.data() + m.tau.size());
+    low.foot_switch.assign(m.foot_switch.begin(), m.foot_switch.end());
 
     sensor_msgs::Imu& imu = low.imu;
     imu.header.stamp = stamp;

@@ -130,6 +130,11 @@ inline NodeParams load(const ros::NodeHandle& pnh) {
     enc.finite_difference_velocity = rp::read(pnh, b + "encoders/finite_difference_velocity", enc.finite_difference_velocity);
     enc.velocity_window_ticks = rp::readInRange(pnh, b + "encoders/velocity_window_ticks", enc.velocity_window_ticks, 1, 100, "ticks");
     sp.effort_noise = rp::readInRange(pnh, b + "effort_noise", sp.effort_noise, 0.0, 0.5, "fraction of the effort limit");
+    FootSwitchModel& fs = sp.foot_switches;
+    fs.enabled = rp::read(pnh, b + "foot_switches/enabled", fs.enabled);
+    fs.threshold = rp::readInRange(pnh, b + "foot_switches/threshold", fs.threshold, 0.0, 1000.0, "N");
+    fs.noise = rp::readInRange(pnh, b + "foot_switches/noise", fs.noise, 0.0, 100.0, "N");
+    fs.latency_ticks = rp::readInRange(pnh, b + "foot_switches/latency_ticks", fs.latency_ticks, 0, 100, "ticks");
     ActuatorConfig& act = sp.actuators;
     act.time_constant = rp::readInRange(pnh, b + "actuators/time_constant", act.time_constant, 0.0, 0.1, "s");
     act.delay_ticks = rp::readInRange(pnh, b + "actuators/delay_ticks", act.delay_ticks, 0, 100, "ticks");
