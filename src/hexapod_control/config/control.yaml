@@ -47,7 +47,7 @@ controller:
   nominal_reach: 0.24       # [m] foot from the hip yaw axis
   stand_up_duration: 2.0    # [s]
   early_touchdown_phase: 0.5
-  touchdown_block_margin: 0.005  # [m] a touchdown also needs the foot held this far above its swing reference
+  touchdown_max_speed: 0.1  # [m/s] without foot switches a touchdown also needs the foot stopped (down slower)
   dls_lambda: 0.02          # [m]
   max_vx: 0.3               # [m/s]
   max_vy: 0.2               # [m/s]
@@ -82,7 +82,9 @@ node:
   input: low_state          # low_state: /low_state (encoders, joint torques, IMU of a tick in one message);
                             # sensor_topics: /joint_states + /imu/data of one stamp, for a driver that
                             # publishes the standard topics at the control rate (with bullet_sim: set its
-                            # rates/joint_states and rates/imu to 1000)
+                            # rates/joint_states and rates/imu to 1000). The standard topics carry no foot
+                            # switches: contact then comes from the joint torques
+  tick_period: 0.001        # [s] sensor_topics: tick counter = stamp / tick_period (the simulator's dt)
   plan_deadline: 0.15       # [s] after the lift-off: later plans are ignored (blind step)
   max_adjustment: 0.0       # Delta h_lim sent with each request; <= 0: the planner's default
   use_elevation_map: true   # Eq. 3 heights from /elevation_map when it covers the foothold

@@ -32,7 +32,7 @@ void Controller::Config::validate() const {
   contact.validate();
   estimator.validate();
   check("plan_deadline", plan_deadline, 0.0, 10.0, "s");
-  check("touchdown_block_margin", touchdown_block_margin, 0.0, 0.2, "m");
+  check("touchdown_max_speed", touchdown_max_speed, 0.0, 10.0, "m/s");
   check("elevation_map_timeout", elevation_map_timeout, 1e-3, 3600.0, "s");
   check("stand_up_duration", stand_up_duration, 0.0, 20.0, "s");
   check("stop_delay", stop_delay, 0.0, 5.0, "s");
@@ -288,7 +288,11 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
   estimator_.update(m, stance_);
   const BodyState& e = estimator_.estimate();
   const Eigen::Matrix3d& R = e.rotation;
-  for (int i = 0; i < n; ++i) legs_[i].foot = e.position + R * (robot_.legs[i].hip_position + kin_[i].forward(q_[i]));
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d r = R * (robot_.legs[i].hip_position + kin_[i].forward(q_[i]));
+    legs_[i].foot = e.position + r;
+    legs_[i].foot_velocity = e.velocity + e.angular_velocity.cross(r) + R * (kin_[i].jacobian(q_[i]) * qd[i]);
+  }
   const VelocityCommand clamped{std::clamp(finiteOr0(cmd_in.vx), -config_.max_vx, config_.max_vx),
                                 std::clamp(finiteOr0(cmd_in.vy), -config_.max_vy, config_.max_vy),
                                 std::clamp(finiteOr0(cmd_in.yaw_rate), -config_.max_yaw_rate, config_.max_yaw_rate)};
@@ -369,9 +373,8 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     }
     const bool late = l.mode == LegMode::kSearch ||
                       (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
-    // From torques only: the ground must also hold the foot above where the swing wants it (the reference of
-    // the last tick); a switch needs no such check.
-    const bool blocked = use_switches_ || l.foot.z() - l.swing_reference.z() >= config_.touchdown_block_margin;
+    // From torques only, the foot must also have stopped (a switch needs no such check).
+    const bool blocked = use_switches_ || l.foot_velocity.z() > -config_.touchdown_max_speed;
     if (late && l.contact && blocked) {
       l.mode = LegMode::kStance;
       l.target = l.foot;

@@ -118,7 +118,8 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
   sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
   sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
-  const hexapod_sim::SensorProfile profile = hexapod_sim::SensorProfile::byName(s.sensor_profile, "Scenario.sensor_profile");
+  hexapod_sim::SensorProfile profile = hexapod_sim::SensorProfile::byName(s.sensor_profile, "Scenario.sensor_profile");
+  profile.foot_switches.enabled = s.foot_switches;
   sc.actuators = s.actuator_profile.empty()
                      ? profile.actuators
                      : hexapod_sim::SensorProfile::byName(s.actuator_profile, "Scenario.actuator_profile").actuators;

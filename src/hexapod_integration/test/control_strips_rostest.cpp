@@ -10,6 +10,8 @@
 #include <ros/package.h>
 #include <ros/ros.h>
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -42,14 +44,25 @@ nav_msgs::Odometry latest() {
   std::lock_guard<std::mutex> l(mtx);
   return odom;
 }
-/// Horizontal |estimate - truth| at the latest estimate's stamp (the truth of the same stamp); -1 if none.
-double estimateError() {
+/// Horizontal estimate - truth at the latest estimate's stamp (the truth within 3 ms of it); false if none.
+bool estimateError(Eigen::Vector2d& err) {
   std::lock_guard<std::mutex> l(mtx);
-  if (!have_estimate) return -1.0;
-  const auto it = truth_by_stamp.find(estimate.header.stamp.toSec());
-  if (it == truth_by_stamp.end()) return -1.0;
-  return std::hypot(estimate.pose.pose.position.x - it->second.pose.pose.position.x,
-                    estimate.pose.pose.position.y - it->second.pose.pose.position.y);
+  if (!have_estimate || truth_by_stamp.empty()) return false;
+  const double t = estimate.header.stamp.toSec();
+  auto it = truth_by_stamp.lower_bound(t);
+  if (it == truth_by_stamp.end() || (it != truth_by_stamp.begin() && t - std::prev(it)->first < it->first - t)) --it;
+  if (std::abs(it->first - t) > 0.003) return false;
+  err = Eigen::Vector2d(estimate.pose.pose.position.x - it->second.pose.pose.position.x,
+                        estimate.pose.pose.position.y - it->second.pose.pose.position.y);
+  return true;
+}
+/// estimateError(), retried for up to 1 s of wall time.
+bool waitEstimateError(Eigen::Vector2d& err) {
+  for (int k = 0; k < 100; ++k) {
+    if (estimateError(err)) return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return false;
 }
 bool waitSim(double t, double wall) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall);
@@ -81,6 +94,8 @@ TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
     const double t0 = ros::Time::now().toSec();
     ASSERT_TRUE(waitSim(t0 + 3.0, 60.0));  // stand up after the respawn
     const nav_msgs::Odometry start = latest();
+    Eigen::Vector2d err_start, err_end;
+    ASSERT_TRUE(waitEstimateError(err_start)) << "no /odometry paired with /ground_truth/odom (seed " << seed << ")";
     bool fell = false;
     double x = start.pose.pose.position.x;
     geometry_msgs::Twist v;
@@ -103,15 +118,11 @@ TEST(ControlStrips, CrossesBlindOnThreeSeeds) {
       ros::WallDuration(0.01).sleep();
     }
     const double walked = x - start.pose.pose.position.x;
-    double err = -1.0;
-    for (int k = 0; k < 100 && err < 0; ++k) {
-      err = estimateError();
-      if (err < 0) ros::WallDuration(0.01).sleep();
-    }
-    std::printf("strips seed %d: x = %.3f m, fell = %d, estimate error %.4f m over %.3f m\n", seed, x, fell, err,
+    ASSERT_TRUE(waitEstimateError(err_end)) << "no /odometry paired with /ground_truth/odom (seed " << seed << ")";
+    const double drift = (err_end - err_start).norm();  // the error the walk added
+    std::printf("strips seed %d: x = %.3f m, fell = %d, estimator drift %.4f m over %.3f m\n", seed, x, fell, drift,
                 walked);
-    EXPECT_GE(err, 0.0) << "no /odometry paired with /ground_truth/odom";
-    EXPECT_LE(err, 0.01 * walked + 0.005) << "seed " << seed;  // 1 % of the distance (+ the start offset)
+    EXPECT_LE(drift, 0.01 * walked) << "seed " << seed;  // 1 % of the distance walked
     EXPECT_FALSE(fell) << "seed " << seed;
     EXPECT_GE(x, 3.0) << "seed " << seed;
     crossed += !fell && x >= 3.0;

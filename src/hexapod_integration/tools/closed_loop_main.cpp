@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       else if (k == "impedance_kd") c.impedance.kd.setConstant(v);
       else if (k == "mu") c.cbc.mu = v;
       else if (k == "contact_force_on") c.contact.force_on = v;
-      else if (k == "block_margin") c.touchdown_block_margin = v;
+      else if (k == "touchdown_max_speed") c.touchdown_max_speed = v;
       else if (k == "contact_force_off") c.contact.force_off = v;
       else if (k == "height_time_constant") c.body.height_time_constant = v;
       else if (k.rfind("act_", 0) == 0) {  // the actuator model: act_tau, act_delay, act_coulomb, act_viscous
@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     }
     else if (a == "--profile") s.sensor_profile = next();
     else if (a == "--actuators") s.actuator_profile = next();
+    else if (a == "--no-foot-switches") s.foot_switches = false;
     else if (a == "--sensor-seed") s.sensor_seed = std::strtoull(next(), nullptr, 10);
     else if (a == "--trace") trace = next();
     else if (a == "--description-dir") desc_dir = next();
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < static_cast<int>(c.legs().size()); ++i) {
       const auto& l = c.legs()[i];
       tr << ' ' << static_cast<int>(l.mode) << ' ' << l.contact << ' ' << l.force.z() << ' ' << c.contacts().force(i).z()
-         << ' ' << st.feet[i].in_contact << ' ' << l.swing_phase << ' ' << l.foot.z() - l.swing_reference.z();
+         << ' ' << st.feet[i].in_contact << ' ' << l.swing_phase << ' ' << l.foot_velocity.z();
     }
     tr << '\n';
   });

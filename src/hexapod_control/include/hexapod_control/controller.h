@@ -53,10 +53,10 @@ class Controller {
     ContactDetector::Config contact;
     StateEstimator::Config estimator;
     double early_touchdown_phase = 0.5; ///< a swing foot touching down after this phase lands early
-    /// A touchdown needs the foot held at least this far above its swing reference (the ground blocks it) as
-    /// well as the contact force: a free swing tracks its reference closely, so its own inertial loads on the
-    /// joint torques are no touchdown [m].
-    double touchdown_block_margin = 0.005;
+    /// Without foot switches a touchdown also needs the foot to have stopped: its downward speed below this
+    /// [m/s]. A swing leg's own inertia loads its joints like a ground force (up to 40 N while it accelerates
+    /// down), but a foot on the ground does not move.
+    double touchdown_max_speed = 0.1;
     double dls_lambda = 0.02;           ///< damped least squares [m]
     double max_vx = 0.3, max_vy = 0.2, max_yaw_rate = 1.0;  ///< command limits [m/s], [rad/s]
     double stop_delay = 0.2;            ///< zero command this long -> stop walking [s]
@@ -78,6 +78,7 @@ class Controller {
     Eigen::Vector3d preplanned = Eigen::Vector3d::Zero();
     Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< CBC GRF, world [N]
     Eigen::Vector3d swing_reference = Eigen::Vector3d::Zero();
+    Eigen::Vector3d foot_velocity = Eigen::Vector3d::Zero();  ///< measured foot centre velocity, world [m/s]
     SwingTrajectory trajectory;
   };
 

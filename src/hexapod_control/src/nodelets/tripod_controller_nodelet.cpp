@@ -145,7 +145,8 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     if (imu_->header.stamp != stamp || (low_ && low_->header.stamp >= stamp)) return;
     const auto low = boost::make_shared<hexapod_msgs::LowState>();
     low->header = js_->header;
-    low->tick = low_ ? low_->tick + 1 : 0;  // the standard topics carry no tick counter: count the samples
+    // The standard topics carry no tick counter: a lockstep simulator's tick k is stamped k * tick_period.
+    low->tick = static_cast<uint64_t>(std::llround(stamp.toSec() / params_.tick_period));
     low->joints = *js_;
     low->imu = *imu_;
     takeLowState(low);

@@ -35,6 +35,7 @@ struct Scenario {
   /// Replaces the actuator model altogether when set (tuning and ablations: --set act_*=...).
   std::optional<hexapod_sim::ActuatorConfig> actuators;
   uint64_t sensor_seed = 1;          ///< noise and bias draws of the sensor model
+  bool foot_switches = true;         ///< false: the robot has none (contact from the joint torques)
   Controller::Config controller;
 };
 

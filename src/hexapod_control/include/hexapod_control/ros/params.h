@@ -27,6 +27,7 @@ struct NodeParams {
   double max_adjustment = 0.0;
   bool use_elevation_map = true;
   double odometry_rate = 200.0;  ///< [Hz] sim time: TF odom -> base_link and /odometry
+  double tick_period = 0.001;    ///< [s] sensor_topics: the tick counter is stamp / tick_period
   std::string odom_frame = "odom", base_frame = "base_link";
   double gait_state_rate = 100.0;
   double marker_rate = 10.0;
@@ -110,7 +111,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   e.initial_gyro_bias_sigma = num("estimator/initial_gyro_bias_sigma", e.initial_gyro_bias_sigma, 1e-6, 1.0);
   e.initial_accel_bias_sigma = num("estimator/initial_accel_bias_sigma", e.initial_accel_bias_sigma, 1e-6, 10.0);
   c.early_touchdown_phase = num("controller/early_touchdown_phase", c.early_touchdown_phase, 0.0, 1.0);
-  c.touchdown_block_margin = num("controller/touchdown_block_margin", c.touchdown_block_margin, 0.0, 0.2);
+  c.touchdown_max_speed = num("controller/touchdown_max_speed", c.touchdown_max_speed, 0.0, 10.0);
   c.dls_lambda = num("controller/dls_lambda", c.dls_lambda, 0.0, 1.0);
   c.max_vx = num("controller/max_vx", c.max_vx, 0.0, 2.0);
   c.max_vy = num("controller/max_vy", c.max_vy, 0.0, 2.0);
@@ -124,6 +125,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   p.max_adjustment = num("node/max_adjustment", p.max_adjustment, -1.0, 1.0);
   p.use_elevation_map = rp::read(pnh, "node/use_elevation_map", p.use_elevation_map);
   p.odometry_rate = num("node/odometry_rate", p.odometry_rate, 0.0, 10000.0);
+  p.tick_period = num("node/tick_period", p.tick_period, 1e-5, 1.0);
   p.odom_frame = rp::read<std::string>(pnh, "frames/odom", p.odom_frame);
   p.base_frame = rp::read<std::string>(pnh, "frames/base", p.base_frame);
   p.gait_state_rate = num("node/gait_state_rate", p.gait_state_rate, 0.0, 10000.0);
