@@ -2,7 +2,7 @@
 <package format="2">
   <name>hexapod_control</name>
   <version>0.1.0</version>
-  <description>Tripod-trot controller of paper Section 5: gait scheduler, foothold preplanning (Eq. 3), body trajectory correction (Eq. 12), cycloid swing (Eq. 13-15), centroidal balance control (Eq. 16-21) and joint PD with feed-forward torque (Eq. 22-23), as a nodelet over a ROS-free core.</description>
+  <description>Tripod-trot controller of paper Section 5: gait scheduler, foothold preplanning (Eq. 3), body trajectory correction (Eq. 12), cycloid swing (Eq. 13-15), centroidal balance control (Eq. 16-21) and joint PD with feed-forward torque (Eq. 22-23), on its own state estimate (an EKF of IMU and stance-leg kinematics, contact from foot switches or joint torques), as a nodelet over a ROS-free core.</description>
   <maintainer email="hexapod@example.org">Hexapod stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
 

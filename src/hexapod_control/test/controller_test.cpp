@@ -30,6 +30,15 @@ void initialise(Controller& c, SensorData& s, double& t) {
   feed(c, s, t, c.config().estimator.init_duration + 0.01);
   ASSERT_TRUE(c.estimator().ready());
 }
+/// A controller fed the sensors of a standing robot until its estimator is ready.
+struct Standing {
+  explicit Standing(const Controller::Config& cfg) : c(hexapod_control::test::robot(), cfg), s(nominalState(c)) {
+    initialise(c, s, t);
+  }
+  Controller c;
+  SensorData s;
+  double t = 0.0;
+};
 }  // namespace
 
 TEST(Controller, HoldsTheJointsUntilTheEstimatorIsReady) {
@@ -153,10 +162,8 @@ TEST(Controller, PlansPastTheirDeadlineAreIgnored) {
 }
 
 TEST(Controller, DampingCommandsNoStiffness) {
-  Controller c(hexapod_control::test::robot(), Controller::Config{});
-  SensorData s = nominalState(c);
-  double t = 0.0;
-  initialise(c, s, t);
+  Standing r(Controller::Config{});
+  auto& [c, s, t] = r;
   c.setDamping(true);
   const auto cmd = feed(c, s, t, 0.001);
   EXPECT_EQ(c.mode(), Controller::Mode::kDamping);
@@ -182,10 +189,8 @@ TEST(Controller, NonFiniteCommandIsZeroedAndLimitsClamp) {
 TEST(Controller, NewEpochRestartsTheEstimatorAndTheStandUp) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.2;
-  Controller c(hexapod_control::test::robot(), cfg);
-  SensorData s = nominalState(c);
-  double t = 0.0;
-  initialise(c, s, t);
+  Standing r(cfg);
+  auto& [c, s, t] = r;
   feed(c, s, t, 0.3);
   ASSERT_EQ(c.mode(), Controller::Mode::kStanding);
   ++s.epoch;  // the simulator respawned the robot
@@ -202,10 +207,8 @@ TEST(Controller, NewEpochRestartsTheEstimatorAndTheStandUp) {
 TEST(Controller, NonFiniteJointReadingKeepsTheLastValue) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.0;
-  Controller c(hexapod_control::test::robot(), cfg);
-  SensorData s = nominalState(c);
-  double t = 0.0;
-  initialise(c, s, t);
+  Standing r(cfg);
+  auto& [c, s, t] = r;
   const auto before = feed(c, s, t, 0.01);
   SensorData bad = s;
   bad.q[4] = std::numeric_limits<double>::quiet_NaN();
@@ -219,10 +222,8 @@ TEST(Controller, NonFiniteJointReadingKeepsTheLastValue) {
 
 TEST(Controller, FootSwitchesDecideContactWhenPresent) {
   Controller::Config cfg;
-  Controller c(hexapod_control::test::robot(), cfg);
-  SensorData s = nominalState(c);
-  double t = 0.0;
-  initialise(c, s, t);
+  Standing r(cfg);
+  auto& [c, s, t] = r;
   EXPECT_TRUE(c.usesFootSwitches());
   for (const auto& l : c.legs()) EXPECT_TRUE(l.contact);
   s.foot_switch[2] = 0;  // the torques still say 40 N: the switch wins, after the debounce

@@ -526,3 +526,56 @@ TEST(SensorModel, DriverVelocityOfASwingingPendulumMatchesTheTruthHalfAWindowAgo
   EXPECT_GT(peak, 1.0);  // it swings
   EXPECT_LT(std::sqrt(sq / count), 0.5 * m.encoderStep() / (N * sim.config().dt));
 }
+
+// ------------------------------------------------------------------------------------------ foot switches
+
+TEST(FootSwitch, ThresholdOnTheVerticalLoadWithItsLatency) {
+  SensorProfile p = SensorProfile::ideal();
+  p.foot_switches.threshold = 10.0;
+  p.foot_switches.latency_ticks = 3;
+  SensorModel m(p, Eigen::VectorXd::Constant(3, 40.0), kDt, 1);
+  auto state = [](uint64_t k, double force, double normal_z) {
+    SimState s = truthState(k, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3));
+    s.feet.resize(2);
+    s.feet[0].in_contact = force > 0;
+    s.feet[0].normal_force = force;
+    s.feet[0].normal = Eigen::Vector3d(std::sqrt(1 - normal_z * normal_z), 0, normal_z);
+    return s;
+  };
+  // loaded with 30 N from tick 5: the bit rises at tick 5 + 3
+  for (uint64_t k = 0; k < 12; ++k) {
+    const auto d = m.measure(state(k, k >= 5 ? 30.0 : 0.0, 1.0));
+    ASSERT_EQ(d.foot_switch.size(), 2u);
+    EXPECT_EQ(d.foot_switch[0], k >= 8 ? 1 : 0) << "tick " << k;
+    EXPECT_EQ(d.foot_switch[1], 0);
+  }
+  // 30 N on a face tilted 80 degrees: 5 N vertical, under the threshold
+  SensorModel m2(p, Eigen::VectorXd::Constant(3, 40.0), kDt, 1);
+  for (uint64_t k = 0; k < 10; ++k) EXPECT_EQ(m2.measure(state(k, 30.0, std::cos(80.0 * M_PI / 180))).foot_switch[0], 0);
+  // disabled: no switches at all
+  p.foot_switches.enabled = false;
+  SensorModel m3(p, Eigen::VectorXd::Constant(3, 40.0), kDt, 1);
+  EXPECT_TRUE(m3.measure(state(0, 30.0, 1.0)).foot_switch.empty());
+}
+
+TEST(FootSwitch, NoiseFlipsTheBitNearTheThresholdOnly) {
+  SensorProfile p = SensorProfile::realistic();  // 10 N threshold, 2 N noise
+  SensorModel m(p, Eigen::VectorXd::Constant(3, 40.0), kDt, 7);
+  uint64_t tick = 0;
+  auto pressedFraction = [&](double force) {
+    int on = 0;
+    for (int k = -p.foot_switches.latency_ticks; k < 4000; ++k, ++tick) {  // the first ticks report the last load
+      SimState s = truthState(tick, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3));
+      s.feet.resize(1);
+      s.feet[0].in_contact = true;
+      s.feet[0].normal_force = force;
+      const int bit = m.measure(s).foot_switch[0];
+      if (k >= 0) on += bit;
+    }
+    return on / 4000.0;
+  };
+  EXPECT_EQ(pressedFraction(2.0), 0.0);    // 4 sigma below
+  EXPECT_EQ(pressedFraction(18.0), 1.0);   // 4 sigma above
+  EXPECT_NEAR(pressedFraction(10.0), 0.5, 0.05);  // at the threshold: half the samples
+  EXPECT_NEAR(pressedFraction(12.0), 0.841, 0.03);  // one sigma above: Phi(1)
+}
