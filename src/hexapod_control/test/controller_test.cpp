@@ -30,14 +30,25 @@ void initialise(Controller& c, SensorData& s, double& t) {
   feed(c, s, t, c.config().estimator.init_duration + 0.01);
   ASSERT_TRUE(c.estimator().ready());
 }
-/// A controller fed the sensors of a standing robot until its estimator is ready.
+/// A controller fed the sensors of a standing robot until its estimator is ready; it records its foothold
+/// requests.
 struct Standing {
   explicit Standing(const Controller::Config& cfg) : c(hexapod_control::test::robot(), cfg), s(nominalState(c)) {
+    c.setFootholdRequestCallback([this](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
     initialise(c, s, t);
+  }
+  /// Stands up (stand_up_duration 0) and starts walking at vx until the first lift-off; returns the command.
+  VelocityCommand startWalking(double vx) {
+    feed(c, s, t, 0.002);
+    VelocityCommand v;
+    v.vx = vx;
+    feed(c, s, t, 0.005, v);
+    return v;
   }
   Controller c;
   SensorData s;
   double t = 0.0;
+  std::vector<hexapod_control::FootholdRequestData> reqs;
 };
 }  // namespace
 
@@ -87,16 +98,9 @@ TEST(Controller, WalkingRequestsFootholdsAndAcceptsCurrentPlans) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.0;
   cfg.body.max_lead = 0.5;  // the measured body is held still here: keep the lead bound out of the way
-  Controller c(hexapod_control::test::robot(), cfg);
-  std::vector<hexapod_control::FootholdRequestData> reqs;
-  c.setFootholdRequestCallback([&](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
-  SensorData s = nominalState(c);
-  double t = 0.0;
-  initialise(c, s, t);
-  feed(c, s, t, 0.002);  // stand-up of zero duration
-  VelocityCommand v;
-  v.vx = 0.2;
-  feed(c, s, t, 0.005, v);
+  Standing r(cfg);
+  auto& [c, s, t, reqs] = r;
+  const VelocityCommand v = r.startWalking(0.2);
   ASSERT_EQ(c.mode(), Controller::Mode::kWalking);
   ASSERT_EQ(reqs.size(), 1u);
   EXPECT_EQ(reqs[0].swing_group, 0);
@@ -144,16 +148,9 @@ TEST(Controller, PlansPastTheirDeadlineAreIgnored) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.0;
   cfg.plan_deadline = 0.05;
-  Controller c(hexapod_control::test::robot(), cfg);
-  std::vector<hexapod_control::FootholdRequestData> reqs;
-  c.setFootholdRequestCallback([&](const hexapod_control::FootholdRequestData& r) { reqs.push_back(r); });
-  SensorData s = nominalState(c);
-  double t = 0.0;
-  initialise(c, s, t);
-  feed(c, s, t, 0.002);
-  VelocityCommand v;
-  v.vx = 0.2;
-  feed(c, s, t, 0.005, v);
+  Standing r(cfg);
+  auto& [c, s, t, reqs] = r;
+  const VelocityCommand v = r.startWalking(0.2);
   ASSERT_EQ(reqs.size(), 1u);
   feed(c, s, t, 0.06, v);  // past the 0.05 s deadline (the swing lasts 0.3 s)
   EXPECT_EQ(c.applyPlan(reqs[0].step_id, reqs[0].legs, reqs[0].preplanned), Controller::PlanVerdict::kLate);
@@ -163,7 +160,7 @@ TEST(Controller, PlansPastTheirDeadlineAreIgnored) {
 
 TEST(Controller, DampingCommandsNoStiffness) {
   Standing r(Controller::Config{});
-  auto& [c, s, t] = r;
+  auto& [c, s, t, reqs] = r;
   c.setDamping(true);
   const auto cmd = feed(c, s, t, 0.001);
   EXPECT_EQ(c.mode(), Controller::Mode::kDamping);
@@ -190,7 +187,7 @@ TEST(Controller, NewEpochRestartsTheEstimatorAndTheStandUp) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.2;
   Standing r(cfg);
-  auto& [c, s, t] = r;
+  auto& [c, s, t, reqs] = r;
   feed(c, s, t, 0.3);
   ASSERT_EQ(c.mode(), Controller::Mode::kStanding);
   ++s.epoch;  // the simulator respawned the robot
@@ -208,7 +205,7 @@ TEST(Controller, NonFiniteJointReadingKeepsTheLastValue) {
   Controller::Config cfg;
   cfg.stand_up_duration = 0.0;
   Standing r(cfg);
-  auto& [c, s, t] = r;
+  auto& [c, s, t, reqs] = r;
   const auto before = feed(c, s, t, 0.01);
   SensorData bad = s;
   bad.q[4] = std::numeric_limits<double>::quiet_NaN();
@@ -223,7 +220,7 @@ TEST(Controller, NonFiniteJointReadingKeepsTheLastValue) {
 TEST(Controller, FootSwitchesDecideContactWhenPresent) {
   Controller::Config cfg;
   Standing r(cfg);
-  auto& [c, s, t] = r;
+  auto& [c, s, t, reqs] = r;
   EXPECT_TRUE(c.usesFootSwitches());
   for (const auto& l : c.legs()) EXPECT_TRUE(l.contact);
   s.foot_switch[2] = 0;  // the torques still say 40 N: the switch wins, after the debounce
