@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
       else if (k == "mu") c.cbc.mu = v;
       else if (k == "contact_force_on") c.contact.force_on = v;
       else if (k == "touchdown_max_speed") c.touchdown_max_speed = v;
+      else if (k == "init_duration") c.estimator.init_duration = v;
+      else if (k == "gyro_bias_walk") c.estimator.gyro_bias_walk = v;
       else if (k == "contact_force_off") c.contact.force_off = v;
       else if (k == "height_time_constant") c.body.height_time_constant = v;
       else if (k.rfind("act_", 0) == 0) {  // the actuator model: act_tau, act_delay, act_coulomb, act_viscous
