@@ -86,6 +86,7 @@ node:
                             # switches: contact then comes from the joint torques
   tick_period: 0.001        # [s] sensor_topics: tick counter = stamp / tick_period (the simulator's dt)
   plan_deadline: 0.15       # [s] after the lift-off: later plans are ignored (blind step)
+  cmd_vel_timeout: 0.5      # [s] wall: no /cmd_vel for this long while walking -> stop (deadman); 0 = off
   max_adjustment: 0.0       # Delta h_lim sent with each request; <= 0: the planner's default
   use_elevation_map: true   # Eq. 3 heights from /elevation_map when it covers the foothold
   elevation_map_timeout: 1.0  # [s]

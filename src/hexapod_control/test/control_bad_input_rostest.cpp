@@ -136,10 +136,23 @@ class FakeSim {
     std::lock_guard<std::mutex> l(m_);
     return mode_;
   }
-  void sendCmdVel(double vx) {
+  /// Publishes /cmd_vel vx, and with `repeat` again every 50 ms (wall) until the next call, as a teleop would.
+  void sendCmdVel(double vx, bool repeat = true) {
     geometry_msgs::Twist t;
     t.linear.x = vx;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      cmd_msg_ = t;
+      repeat_ = repeat;
+    }
     cmd_vel_.publish(t);
+  }
+  /// The repeating /cmd_vel publisher (a wall timer of the test's node).
+  void startRepeating(ros::NodeHandle& nh) {
+    repeat_timer_ = nh.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> l(m_);
+      if (repeat_) cmd_vel_.publish(cmd_msg_);
+    });
   }
   uint64_t ticks() const { return tick_; }
   int commandsAfter(uint64_t t) {
@@ -220,6 +233,9 @@ class FakeSim {
     have_req_ = true;
   }
   hexapod_description::RobotDescription robot_;
+  geometry_msgs::Twist cmd_msg_;
+  bool repeat_ = false;
+  ros::WallTimer repeat_timer_;
   std::vector<double> q_, tau_;
   double standing_height_ = 0.0;
   ros::Publisher clock_, low_, cmd_vel_;
@@ -350,10 +366,27 @@ TEST(ControlBadInput, PlansWithinTheDeadlineAreUsedLateOnesAreNot) {
   ros::WallDuration(0.1).sleep();
 }
 
+TEST(ControlBadInput, SilentCmdVelStopsTheRobot) {
+  sim->sendCmdVel(0.1);  // repeated every 50 ms
+  ros::WallDuration(0.2).sleep();
+  for (int k = 0; k < 3000 && sim->mode() != 3u; ++k) ASSERT_TRUE(sim->tick());
+  ASSERT_EQ(sim->mode(), 3u);  // walking
+  sim->sendCmdVel(0.1, false);  // one last message, then the publisher falls silent
+  const ros::WallTime silent = ros::WallTime::now();
+  bool stopped = false;
+  for (int k = 0; k < 20000 && !stopped; ++k) {
+    ASSERT_TRUE(sim->tick());
+    stopped = sim->mode() == 2u;
+  }
+  EXPECT_TRUE(stopped) << "still walking after the /cmd_vel publisher fell silent";
+  EXPECT_GT((ros::WallTime::now() - silent).toSec(), 0.5);  // not before the 0.5 s deadman timeout
+}
+
 int main(int argc, char** argv) {
   return hexapod_description::runRostest(argc, argv, "control_bad_input_rostest", 2, [] {
     ros::NodeHandle nh;
     auto s = std::make_shared<FakeSim>(nh);
+    s->startRepeating(nh);
     sim = s.get();
     return s;
   });

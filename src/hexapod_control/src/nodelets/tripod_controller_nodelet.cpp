@@ -181,6 +181,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "TripodControllerNodelet: /cmd_vel (%.3f, %.3f, %.3f) clamped to the limits "
                             "(%.2f, %.2f, %.2f)", c.vx, c.vy, c.yaw_rate, cc.max_vx, cc.max_vy, cc.max_yaw_rate);
     cmd_ = c;  // the controller clamps it (and counts)
+    cmd_wall_ = ros::WallTime::now();
+    if (cmd_stale_) NODELET_INFO("TripodControllerNodelet: /cmd_vel back");
+    cmd_stale_ = false;
   }
   void onPlan(const hexapod_msgs::FootholdPlan::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -257,7 +260,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     const ros::Time stamp = low_->header.stamp;
     const SensorData s = toSensorData(*low_);
     now_ = s.stamp;
-    const JointCommandData out = controller_->update(s, cmd_);
+    const JointCommandData out = controller_->update(s, deadman());
     // Published as a shared pointer: a simulator in this nodelet manager takes it without copy or serialisation.
     const auto cmd_ptr = boost::make_shared<hexapod_msgs::JointCommand>();
     hexapod_msgs::JointCommand& cmd = *cmd_ptr;
@@ -282,6 +285,21 @@ class TripodControllerNodelet : public nodelet::Nodelet {
       next_marker_ = now_ + 1.0 / params_.marker_rate;
       publishMarkers(stamp);
     }
+  }
+
+  /// The velocity command, or zero once no /cmd_vel has come for node/cmd_vel_timeout of wall time (a dead
+  /// teleop or planner must not leave the robot walking). Wall time: the publisher's silence is a wall-clock
+  /// event, whatever the simulation's speed.
+  VelocityCommand deadman() {  // under mutex_
+    if (params_.cmd_vel_timeout <= 0 || cmd_.isZero() || cmd_wall_.isZero()) return cmd_;
+    if ((ros::WallTime::now() - cmd_wall_).toSec() <= params_.cmd_vel_timeout) return cmd_;
+    if (!cmd_stale_) {
+      ++deadman_stops_;
+      NODELET_WARN("TripodControllerNodelet: no /cmd_vel for %.2f s (wall, node/cmd_vel_timeout): stopping",
+                   params_.cmd_vel_timeout);
+    }
+    cmd_stale_ = true;
+    return VelocityCommand();
   }
 
   /// The estimate as TF odom -> base_link and nav_msgs/Odometry (pose covariance in odom axes, twist and its
@@ -353,6 +371,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     d.add("plans for another step", controller_->plansWrongStep());
     d.add("plans ignored (planner fell back)", plans_ignored_);
     d.add("velocity commands clamped", controller_->commandsClamped());
+    d.add("cmd_vel deadman stops", deadman_stops_);
     d.add("CBC QP failures", controller_->qpFailures());
     d.add("restarts", controller_->restarts());
   }
@@ -497,6 +516,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   sensor_msgs::JointState::ConstPtr js_;  // node/input = sensor_topics
   sensor_msgs::Imu::ConstPtr imu_;
   VelocityCommand cmd_;
+  ros::WallTime cmd_wall_;  // when the last /cmd_vel came
+  bool cmd_stale_ = false;
+  uint64_t deadman_stops_ = 0;
   bool have_tick_ = false;
   uint64_t last_tick_ = 0, imu_rejected_ = 0;
   ros::Time last_imu_stamp_;

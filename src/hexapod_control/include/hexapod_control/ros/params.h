@@ -28,6 +28,7 @@ struct NodeParams {
   bool use_elevation_map = true;
   double odometry_rate = 200.0;  ///< [Hz] sim time: TF odom -> base_link and /odometry
   double tick_period = 0.001;    ///< [s] sensor_topics: the tick counter is stamp / tick_period
+  double cmd_vel_timeout = 0.5;  ///< [s] wall: no /cmd_vel for this long -> stop (deadman); 0 = off
   std::string odom_frame = "odom", base_frame = "base_link";
   double gait_state_rate = 100.0;
   double marker_rate = 10.0;
@@ -126,6 +127,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   p.use_elevation_map = rp::read(pnh, "node/use_elevation_map", p.use_elevation_map);
   p.odometry_rate = num("node/odometry_rate", p.odometry_rate, 0.0, 10000.0);
   p.tick_period = num("node/tick_period", p.tick_period, 1e-5, 1.0);
+  p.cmd_vel_timeout = num("node/cmd_vel_timeout", p.cmd_vel_timeout, 0.0, 3600.0);
   p.odom_frame = rp::read<std::string>(pnh, "frames/odom", p.odom_frame);
   p.base_frame = rp::read<std::string>(pnh, "frames/base", p.base_frame);
   p.gait_state_rate = num("node/gait_state_rate", p.gait_state_rate, 0.0, 10000.0);
