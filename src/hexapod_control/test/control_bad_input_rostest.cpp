@@ -8,6 +8,7 @@
 #include <hexapod_description/robot_description.h>
 #include <hexapod_msgs/FootholdPlan.h>
 #include <hexapod_msgs/FootholdRequest.h>
+#include <hexapod_msgs/ElevationMap.h>
 
 #include <geometry_msgs/Twist.h>
 #include <hexapod_description/ros/rostest_main.h>
@@ -53,7 +54,20 @@ class FakeSim {
     gait_sub_ = nh.subscribe("/gait_state", 100, &FakeSim::onGait, this);
     req_sub_ = nh.subscribe("/foothold_request", 10, &FakeSim::onRequest, this);
     plan_pub_ = nh.advertise<hexapod_msgs::FootholdPlan>("/foothold_plan", 10);
+    map_pub_ = nh.advertise<hexapod_msgs::ElevationMap>("/elevation_map", 10);
   }
+  /// A flat 10 x 10 map at 2 cm in `frame`, stamped `ahead` seconds after the next tick.
+  void sendMap(const std::string& frame, double ahead) {
+    hexapod_msgs::ElevationMap m;
+    m.header.frame_id = frame;
+    m.header.stamp = ros::Time(tick_ * 0.001 + 1.0 + ahead);
+    m.resolution = 0.02;
+    m.rows = m.cols = 10;
+    m.elevation.assign(100, 0.0f);
+    m.edge.assign(100, 0.0f);
+    map_pub_.publish(m);
+  }
+  bool mapConnected() const { return map_pub_.getNumSubscribers() > 0; }
   /// Ticks until a request newer than `after_step` arrived (false after max_ticks).
   bool tickUntilRequest(unsigned after_step, int max_ticks, hexapod_msgs::FootholdRequest& out) {
     for (int k = 0; k < max_ticks; ++k) {
@@ -244,7 +258,7 @@ class FakeSim {
   bool have_odom_ = false;
   diagnostic_msgs::DiagnosticArray diag_;
   unsigned diag_n_ = 0;
-  ros::Publisher plan_pub_;
+  ros::Publisher plan_pub_, map_pub_;
   hexapod_msgs::FootholdRequest req_;
   bool have_req_ = false;
   unsigned planned_ = 0, blind_ = 0;
@@ -380,6 +394,32 @@ TEST(ControlBadInput, SilentCmdVelStopsTheRobot) {
   }
   EXPECT_TRUE(stopped) << "still walking after the /cmd_vel publisher fell silent";
   EXPECT_GT((ros::WallTime::now() - silent).toSec(), 0.5);  // not before the 0.5 s deadman timeout
+}
+
+TEST(ControlBadInput, MapsInAnotherFrameOrFromTheFutureAreRejected) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (!sim->mapConnected() && ros::WallTime::now() < end) ros::WallDuration(0.05).sleep();
+  ASSERT_TRUE(sim->mapConnected());
+  auto rejected = [] {
+    EXPECT_TRUE(sim->waitDiagnostics(3.0));
+    diagnostic_msgs::DiagnosticStatus d;
+    EXPECT_TRUE(sim->diagnostic(": controller", d));
+    for (const auto& kv : d.values)
+      if (kv.key == "elevation maps rejected") return std::stoi(kv.value);
+    ADD_FAILURE() << "no 'elevation maps rejected' in the controller's diagnostics";
+    return -1;
+  };
+  const int before = rejected();
+  sim->sendMap("odom", 0.0);  // valid
+  ros::WallDuration(0.2).sleep();
+  ASSERT_TRUE(sim->tick());
+  EXPECT_EQ(rejected(), before);
+  sim->sendMap("map", 0.0);  // another frame
+  ros::WallDuration(0.2).sleep();  // the controller keeps one map in its queue
+  sim->sendMap("odom", 10.0);  // 10 s in the future
+  ros::WallDuration(0.2).sleep();
+  ASSERT_TRUE(sim->tick());
+  EXPECT_EQ(rejected(), before + 2);
 }
 
 int main(int argc, char** argv) {

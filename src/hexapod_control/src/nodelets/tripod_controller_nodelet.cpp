@@ -202,16 +202,32 @@ class TripodControllerNodelet : public nodelet::Nodelet {
                             verdict == Controller::PlanVerdict::kLate ? "past its deadline" : "not the current step",
                             params_.controller.plan_deadline, controller_->plansLate(), controller_->plansWrongStep());
   }
+  /// A map must be in the odom frame, not stamped ahead of the newest tick, and well formed; otherwise it is
+  /// rejected (counted, throttled warning naming the field) and the previous one stays.
   void onMap(const hexapod_msgs::ElevationMap::ConstPtr& m) {
     auto grid = std::make_shared<hexapod_description::TerrainGrid>();
     std::string why;
-    if (!hexapod_description::fromMessage(*m, *grid, &why)) {
-      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: rejected /elevation_map: %s", why.c_str());
-      return;
+    if (m->header.frame_id != params_.odom_frame) {
+      why = "header.frame_id '" + m->header.frame_id + "' is not '" + params_.odom_frame + "'";
+    } else if (!hexapod_description::fromMessage(*m, *grid, &why)) {
+      // why says which field
     }
     std::lock_guard<std::mutex> lock(mutex_);
+    if (why.empty() && have_tick_ && m->header.stamp.toSec() > now_ + kMaxMapLead) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "header.stamp %.3f s is %.3f s ahead of the newest tick", m->header.stamp.toSec(),
+                    m->header.stamp.toSec() - now_);
+      why = buf;
+    }
+    if (!why.empty()) {
+      ++maps_rejected_;
+      NODELET_WARN_THROTTLE(2.0, "TripodControllerNodelet: rejected /elevation_map (%lu so far): %s",
+                            static_cast<unsigned long>(maps_rejected_), why.c_str());
+      return;
+    }
     controller_->setElevationMap(std::move(grid), m->header.stamp.toSec());
   }
+  static constexpr double kMaxMapLead = 0.1;  ///< [s] a map may lead the controller's clock by this (/clock lag)
 
   // ---- the tick ------------------------------------------------------------------------------------
   /// LowState -> SensorData. A joint the message lacks, or a non-finite reading, is passed on as NaN: the core
@@ -372,6 +388,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     d.add("plans ignored (planner fell back)", plans_ignored_);
     d.add("velocity commands clamped", controller_->commandsClamped());
     d.add("cmd_vel deadman stops", deadman_stops_);
+    d.add("elevation maps rejected", maps_rejected_);
     d.add("CBC QP failures", controller_->qpFailures());
     d.add("restarts", controller_->restarts());
   }
@@ -518,7 +535,7 @@ class TripodControllerNodelet : public nodelet::Nodelet {
   VelocityCommand cmd_;
   ros::WallTime cmd_wall_;  // when the last /cmd_vel came
   bool cmd_stale_ = false;
-  uint64_t deadman_stops_ = 0;
+  uint64_t deadman_stops_ = 0, maps_rejected_ = 0;
   bool have_tick_ = false;
   uint64_t last_tick_ = 0, imu_rejected_ = 0;
   ros::Time last_imu_stamp_;
