@@ -68,6 +68,9 @@ Controller::Controller(const hexapod_description::RobotDescription& robot, const
   q_.assign(n, Eigen::Vector3d::Zero());
   stance_.assign(n, true);
   switch_off_time_.assign(n, 1e9);
+  qd_.assign(n, Eigen::Vector3d::Zero());
+  fk_.assign(n, Eigen::Vector3d::Zero());
+  jac_.assign(n, Eigen::Matrix3d::Zero());
 }
 
 Eigen::Vector3d Controller::nominalFoot(int leg) const {
@@ -260,11 +263,13 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
   for (int k = 0; k < nj && k < m.q.size(); ++k)
     if (std::isfinite(m.q[k])) q_last_[k] = m.q[k];
   const bool have_qd = m.qd.size() == nj;
-  std::vector<Eigen::Vector3d> qd(n);
+  std::vector<Eigen::Vector3d>& qd = qd_;  // scratch members: no allocation in the 1 kHz tick
   for (int i = 0; i < n; ++i) {
     q_[i] = q_last_.segment<3>(3 * i);
     qd[i] = have_qd ? Eigen::Vector3d(m.qd.segment<3>(3 * i)) : Eigen::Vector3d::Zero();
     if (!qd[i].allFinite()) qd[i].setZero();
+    fk_[i] = kin_[i].forward(q_[i]);  // each leg's kinematics once per tick
+    jac_[i] = kin_[i].jacobian(q_[i]);
   }
   // Contacts: the foot switches when the robot has them, else estimated from the joint torques (with the
   // attitude of the last estimate).
@@ -289,9 +294,9 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
   const BodyState& e = estimator_.estimate();
   const Eigen::Matrix3d& R = e.rotation;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d r = R * (robot_.legs[i].hip_position + kin_[i].forward(q_[i]));
+    const Eigen::Vector3d r = R * (robot_.legs[i].hip_position + fk_[i]);
     legs_[i].foot = e.position + r;
-    legs_[i].foot_velocity = e.velocity + e.angular_velocity.cross(r) + R * (kin_[i].jacobian(q_[i]) * qd[i]);
+    legs_[i].foot_velocity = e.velocity + e.angular_velocity.cross(r) + R * (jac_[i] * qd[i]);
   }
   const VelocityCommand clamped{std::clamp(finiteOr0(cmd_in.vx), -config_.max_vx, config_.max_vx),
                                 std::clamp(finiteOr0(cmd_in.vy), -config_.max_vy, config_.max_vy),
@@ -427,8 +432,7 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
           SwingImpedance::targetVelocityInLeg(R, e.position, e.velocity, e.angular_velocity, p, v);
       kin_[i].inverse(lt, qt);
       qdt = kin_[i].dlsVelocity(q_[i], ldt, config_.dls_lambda);
-      const Eigen::Matrix3d J = kin_[i].jacobian(q_[i]);
-      f_leg = impedance_.force(lt, kin_[i].forward(q_[i]), ldt, J * qd[i]);                // Eq. 15
+      f_leg = impedance_.force(lt, fk_[i], ldt, jac_[i] * qd[i]);                          // Eq. 15
       phase = JointCommandMapper::Phase::kSwing;
     }
     qt = kin_[i].clampToLimits(qt);

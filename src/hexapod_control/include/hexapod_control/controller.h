@@ -187,6 +187,8 @@ class Controller {
   std::vector<Eigen::Vector3d> r_;      // scratch: stance offsets
   std::vector<int> stance_idx_;
   std::vector<Eigen::Vector3d> forces_;
+  std::vector<Eigen::Vector3d> qd_, fk_;  // scratch: per-leg joint velocities and foot (hip frame) of the tick
+  std::vector<Eigen::Matrix3d> jac_;      // scratch: per-leg Jacobian of the tick
 };
 
 }  // namespace hexapod_control
