@@ -9,13 +9,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS hexapod_msgs hexapod_description hexapod_control hexapod_sim
-  roscpp roslib geometry_msgs nav_msgs)
+  hexapod_perception hexapod_planner roscpp roslib geometry_msgs nav_msgs)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_harness
-  CATKIN_DEPENDS hexapod_description hexapod_control hexapod_sim
+  CATKIN_DEPENDS hexapod_description hexapod_control hexapod_sim hexapod_perception hexapod_planner
   DEPENDS EIGEN3)
 
 # Share directories (URDF, robot.yaml, terrains): the source tree in a devel space, the install space else.
@@ -29,11 +29,13 @@ endforeach()
 set(SHARE_DEFINITIONS HEXAPOD_DESCRIPTION_DIR="${hexapod_description_SHARE}"
   HEXAPOD_SIM_TERRAIN_DIR="${hexapod_sim_SHARE}/config/terrains")
 
-# ---- ROS-free closed loop: controller core + simulator core in one process ----------------------------
-add_library(${PROJECT_NAME}_harness src/closed_loop_harness.cpp)
+# ---- ROS-free closed loop: controller core + simulator core in one process, and (the deterministic
+# lockstep mode) the perception and planner cores as events on the simulated timeline --------------------
+add_library(${PROJECT_NAME}_harness src/closed_loop_harness.cpp src/perception_timeline.cpp)
 target_include_directories(${PROJECT_NAME}_harness PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 # hexapod_control_core and hexapod_sim_core only (no roscpp): the cores' entries of catkin's library lists
-target_link_libraries(${PROJECT_NAME}_harness PUBLIC ${hexapod_control_LIBRARIES} ${hexapod_sim_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_harness PUBLIC ${hexapod_control_LIBRARIES} ${hexapod_sim_LIBRARIES}
+  ${hexapod_perception_LIBRARIES} ${hexapod_planner_LIBRARIES} pthread)
 add_dependencies(${PROJECT_NAME}_harness ${catkin_EXPORTED_TARGETS})
 
 add_executable(hexapod_closed_loop tools/closed_loop_main.cpp)
@@ -62,6 +64,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_closed_loop_test test/closed_loop_test.cpp TIMEOUT 600)
   target_link_libraries(${PROJECT_NAME}_closed_loop_test ${PROJECT_NAME}_harness gtest_main)
   target_compile_definitions(${PROJECT_NAME}_closed_loop_test PRIVATE ${SHARE_DEFINITIONS})
+
+  catkin_add_gtest(${PROJECT_NAME}_perception_timeline_test test/perception_timeline_test.cpp TIMEOUT 600)
+  target_link_libraries(${PROJECT_NAME}_perception_timeline_test ${PROJECT_NAME}_harness gtest_main)
+  target_compile_definitions(${PROJECT_NAME}_perception_timeline_test PRIVATE ${SHARE_DEFINITIONS})
 
   # the controller nodelet against the simulator nodelet (bullet_sim) in lockstep
   find_package(rostest REQUIRED)

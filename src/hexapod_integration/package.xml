@@ -11,6 +11,8 @@
   <depend>hexapod_description</depend>
   <depend>hexapod_control</depend>
   <depend>hexapod_sim</depend>
+  <depend>hexapod_perception</depend>
+  <depend>hexapod_planner</depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>geometry_msgs</depend>

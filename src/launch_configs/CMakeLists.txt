@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 set(STACK_PACKAGES roscpp std_msgs geometry_msgs hexapod_msgs hexapod_description hexapod_perception hexapod_planner
-    hexapod_control hexapod_sim nav_msgs tf2_eigen tf2_ros)
+    hexapod_control hexapod_sim hexapod_integration nav_msgs tf2_eigen tf2_ros)
 find_package(catkin REQUIRED COMPONENTS ${STACK_PACKAGES})
 catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS ${STACK_PACKAGES})
 
@@ -17,15 +17,28 @@ find_package(Eigen3 REQUIRED)
 # include/launch_configs/estimation_metrics.h: the ROS-free estimator and map error metrics of a run.
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
+# The deterministic lockstep mode (ROS-free): one walking run on the simulated timeline of the in-process
+# closed loop (hexapod_integration's harness and PerceptionTimeline), and its ROS node (parameters).
+add_library(${PROJECT_NAME}_walk src/walk_run.cpp)
+target_include_directories(${PROJECT_NAME}_walk PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_walk PUBLIC ${hexapod_integration_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_walk ${catkin_EXPORTED_TARGETS})
+add_executable(deterministic_walk src/deterministic_walk_node.cpp)
+target_link_libraries(deterministic_walk ${PROJECT_NAME}_walk ${catkin_LIBRARIES})
+install(TARGETS ${PROJECT_NAME}_walk deterministic_walk
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Drives one walking run and records its ground-truth metrics (hexapod_sim/walk_metrics.h).
 add_executable(walk_experiment src/walk_experiment_node.cpp)
 target_link_libraries(walk_experiment ${catkin_LIBRARIES})
 add_dependencies(walk_experiment ${catkin_EXPORTED_TARGETS})
 install(TARGETS walk_experiment RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/launch_configs/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(PROGRAMS scripts/snapshot.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/snapshot.sh scripts/experiment_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # Every #include of another package is declared in the including package's package.xml.
@@ -41,6 +54,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(launch_configs_walk_experiment_rostest test/walk_experiment_node.test test/walk_experiment_rostest.cpp)
   target_link_libraries(launch_configs_walk_experiment_rostest ${catkin_LIBRARIES})
   add_dependencies(launch_configs_walk_experiment_rostest walk_experiment ${catkin_EXPORTED_TARGETS})
+  # the deterministic lockstep mode through roslaunch: the same run twice, and the walk's end
+  catkin_add_gtest(launch_configs_determinism_test test/determinism_test.cpp TIMEOUT 900)
+  target_link_libraries(launch_configs_determinism_test gtest_main)
+  get_filename_component(HEXAPOD_SIM_SHARE "${hexapod_sim_DIR}/.." ABSOLUTE)
+  target_compile_definitions(launch_configs_determinism_test PRIVATE HEXAPOD_SIM_SHARE_DEFAULT="${HEXAPOD_SIM_SHARE}")
+  add_dependencies(launch_configs_determinism_test deterministic_walk)
   add_rostest_gtest(launch_configs_msg_roundtrip_rostest test/msg_roundtrip.test test/msg_roundtrip_rostest.cpp)
   target_link_libraries(launch_configs_msg_roundtrip_rostest ${catkin_LIBRARIES})
   add_dependencies(launch_configs_msg_roundtrip_rostest ${catkin_EXPORTED_TARGETS})

@@ -17,6 +17,7 @@
   <depend>hexapod_planner</depend>
   <depend>hexapod_control</depend>
   <depend>hexapod_sim</depend>
+  <depend>hexapod_integration</depend>
   <depend>eigen</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>tf2_eigen</depend>

@@ -1,9 +1,12 @@
 // closed_loop_bench: the controller and the simulator together. Prints `BENCH <name> key=value ...` lines
 // (make bench collects them):
 //   control.closed_loop      in-process Bullet + controller (the harness), walking 0.2 m/s on flat;
+//   control.lockstep         the same run, under the name of the deterministic lockstep mode's blind loop (the
+//                            controller's tick in the simulator's thread: what experiment.py runs by default);
 //   estimation.drift.strips  the state estimator against ground truth over the paper's 4.5 m strips course,
 //                            in-process, blind, realistic sensor profile: medians over five seeds;
-//   control.lockstep(.tcp)   the ROS lockstep loop: roslaunch bullet_sim + the controller nodelet + a probe on a
+//   control.lockstep.nodelets / .tcp
+//                            the ROS lockstep loop (the wall-clock mode, and robots): roslaunch bullet_sim + the controller nodelet + a probe on a
 //                            private master port, with the simulator in the controller's nodelet manager (as in
 //                            the stack), then in a process of its own (the loop over TCP).
 #include "hexapod_integration/closed_loop_harness.h"
@@ -27,6 +30,9 @@ int main() {
     std::printf("BENCH control.closed_loop rtf=%.2f sim_time_s=%.1f tick_median_us=%.2f tick_p99_us=%.2f fell=%d "
                 "slips=%d mean_speed=%.4f\n",
                 r.rtf, r.sim_time, r.tick_us_median, r.tick_us_p99, r.fell, r.walk.slips, r.mean_speed);
+    std::printf("BENCH control.lockstep rtf=%.2f sim_time_s=%.1f tick_median_us=%.2f loop=in_process mode=blind "
+                "profile=realistic\n",
+                r.rtf, r.sim_time, r.tick_us_median);
     std::fflush(stdout);
   }
   {

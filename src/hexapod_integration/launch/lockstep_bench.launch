@@ -5,7 +5,7 @@
 <launch>
   <arg name="manager" default="lockstep_manager"/>
   <arg name="sim_seconds" default="20"/>  <!-- timed walking span, after a 3 s stand-up -->
-  <arg name="bench_name" default="control.lockstep"/>
+  <arg name="bench_name" default="control.lockstep.nodelets"/>
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find hexapod_description)/urdf/hexapod.urdf"/>
   <node pkg="nodelet" type="nodelet" name="lockstep_manager" args="manager" output="screen" required="true"/>

@@ -114,22 +114,27 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
            const std::function<void(double, const hexapod_sim::SimState&, const Controller&)>& on_tick) {
   Result res;
   const hexapod_sim::Terrain terrain = makeTerrain(s);
-  hexapod_sim::SimConfig sc;
+  hexapod_sim::SimConfig sc = s.sim ? *s.sim : hexapod_sim::SimConfig{};
   const double depth = s.controller.body.body_height - robot.legs[0].foot_radius;
-  sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
-  sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
-  hexapod_sim::SensorProfile profile = hexapod_sim::SensorProfile::byName(s.sensor_profile, "Scenario.sensor_profile");
+  if (sc.spawn_q.size() == 0) sc.spawn_q = hexapod_description::stanceJointPositions(robot, s.controller.nominal_reach, depth);
+  if (!s.sim) sc.spawn_position = Eigen::Vector3d(0, 0, s.controller.body.body_height + 0.01);
+  hexapod_sim::SensorProfile profile =
+      s.sensors ? *s.sensors : hexapod_sim::SensorProfile::byName(s.sensor_profile, "Scenario.sensor_profile");
   profile.foot_switches.enabled = s.foot_switches;
-  sc.actuators = s.actuator_profile.empty()
-                     ? profile.actuators
-                     : hexapod_sim::SensorProfile::byName(s.actuator_profile, "Scenario.actuator_profile").actuators;
-  if (s.actuators) sc.actuators = *s.actuators;
+  if (!s.sim) {
+    sc.actuators = s.actuator_profile.empty()
+                       ? profile.actuators
+                       : hexapod_sim::SensorProfile::byName(s.actuator_profile, "Scenario.actuator_profile").actuators;
+    if (s.actuators) sc.actuators = *s.actuators;
+  }
   hexapod_sim::Simulator sim(robot, terrain, sc);
   hexapod_sim::SensorModel sensors(profile, sim.jointEffort(), sc.dt, s.sensor_seed);
   hexapod_description::SensorData measured = sensors.measure(sim.state());
   Controller ctrl(robot, s.controller);
-  if (!s.blind && s.use_true_heights)
+  if (!s.timeline && !s.blind && s.use_true_heights)
     ctrl.setHeightFunction([&terrain](double x, double y) { return hexapod_sim::terrainHeightAt(terrain, x, y); });
+  std::unique_ptr<PerceptionTimeline> timeline;
+  if (s.timeline) timeline = std::make_unique<PerceptionTimeline>(robot, *s.timeline, ctrl);
   hexapod_sim::WalkMetrics metrics(robot.numLegs(), &terrain);
 
   const double dt = sim.config().dt;
@@ -160,8 +165,9 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
       yaw_unwrapped += std::remainder(yaw - yaw_prev, 2 * M_PI);
       yaw_prev = yaw;
       VelocityCommand cmd;
-      const bool in_cmd = t >= t_cmd0 && t < t_cmd1 && !stopped_early;
+      const bool in_cmd = !s.driver && t >= t_cmd0 && t < t_cmd1 && !stopped_early;
       if (in_cmd) cmd = s.command;
+      if (s.driver && !s.driver(t, st, ctrl, cmd)) break;
       if (in_cmd && !commanding) {
         commanding = true;
         p_cmd0 = st.base_position;
@@ -191,9 +197,11 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
           }
         }
       }
+      if (timeline) timeline->deliver(t);
       const auto c0 = std::chrono::steady_clock::now();
       const hexapod_description::JointCommandData jc = ctrl.update(measured, cmd);
       tick_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count());
+      if (timeline) timeline->afterUpdate(t, sim, measured);
       // the estimate of this tick against the truth of this tick, over the command window
       if (commanding && !err_final && ctrl.estimator().ready()) {
         err = estimateError(ctrl.bodyEstimate(), st);
@@ -246,6 +254,10 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   } catch (const std::exception& e) {
     res.error = e.what();
   }
+  if (timeline) {
+    timeline->drain();
+    res.timeline = timeline->stats();
+  }
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.sim_time = sim.time();
   res.rtf = res.wall_time > 0 ? res.sim_time / res.wall_time : 0.0;
@@ -257,6 +269,8 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
   res.heading_drift = std::abs(res.yaw_change_total - expected_yaw);
   res.qp_failures = ctrl.qpFailures();
   res.steps = ctrl.currentStep();
+  res.planned_steps = ctrl.plannedSteps();
+  res.blind_steps = ctrl.blindSteps();
   res.final_x = sim.state().base_position.x();
   if (have_err0) {
     res.est_pos_drift = (err.position - err0.position).head<2>().norm();

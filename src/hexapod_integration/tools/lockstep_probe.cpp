@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   const double settle = pnh.param("settle_seconds", 3.0), span = pnh.param("sim_seconds", 10.0);
   const double wall_limit = pnh.param("wall_limit", 120.0);
-  const std::string name = pnh.param<std::string>("bench_name", "control.lockstep");
+  const std::string name = pnh.param<std::string>("bench_name", "control.lockstep.nodelets");
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 1);
   double x0 = 0, x1 = 0;
   bool have_odom = false;

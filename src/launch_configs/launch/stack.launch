@@ -11,6 +11,9 @@
        realistic (IMU noise and bias, quantised encoders, torque noise, actuator lag and friction) or ideal
        (exact sensors and actuators, for regression tests) -->
   <arg name="sensor_profile" default="realistic"/>
+  <arg name="sensor_seed" default="1"/>        <!-- the sensor model's noise and bias draws -->
+  <arg name="planner_solver" default=""/>      <!-- lbfgs | lm; empty: planner.yaml's -->
+  <arg name="max_adjustment" default="0"/>     <!-- [m] Delta h_lim of each foothold request; 0: the planner's -->
   <arg name="perception" default="$(eval not arg('blind'))"/>
   <arg name="lockstep" default="true"/>
   <!-- lockstep: at most this many times real time (0: as fast as the controller answers). Perception and the
@@ -37,6 +40,9 @@
   </include>
   <!-- after sim.launch's rosparam load of sim.yaml, so that it overrides the file's default -->
   <param name="bullet_sim/sensors/profile" value="$(arg sensor_profile)"/>
+  <param name="bullet_sim/sensors/seed" value="$(arg sensor_seed)"/>
+  <param name="tripod_controller/node/max_adjustment" value="$(arg max_adjustment)"/>
+  <param if="$(eval planner_solver != '')" name="foothold_planner/solver" value="$(arg planner_solver)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <param name="publish_frequency" value="50"/>
   </node>

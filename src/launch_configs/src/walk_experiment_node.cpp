@@ -20,6 +20,7 @@
 #include <hexapod_sim/terrain.h>
 #include <hexapod_sim/walk_metrics.h>
 #include <launch_configs/estimation_metrics.h>
+#include <launch_configs/run_report.h>
 #include <nav_msgs/Odometry.h>
 #include <nlohmann/json.hpp>
 #include <tf2_eigen/tf2_eigen.h>
@@ -233,55 +234,29 @@ class WalkExperiment {
     const hexapod_sim::WalkMetrics::Totals t = metrics_ ? metrics_->totals() : hexapod_sim::WalkMetrics::Totals{};
     const double walked = walk_end_t_ - walk_start_t_;
     const double dist = std::hypot(x1_ - x0_, y1_ - y0_);
-    nlohmann::ordered_json plans = nlohmann::ordered_json::object();  // FootholdPlan status -> count
-    for (const auto& kv : plan_status_) plans[std::to_string(int(kv.first))] = kv.second;
-    const launch_configs::EstimatorErrorMetrics::Totals est = estimator_error_.totals();
-    const nlohmann::ordered_json report = {
-        {"label", label_},
-        {"terrain", terrain_path_},
-        {"result", reason},
-        {"fell", t.fell},
-        {"slips", t.slips},
-        {"touchdowns", t.touchdowns},
-        {"edge_touchdowns", t.edge_touchdowns},
-        {"roll_variance", t.roll_variance},
-        {"pitch_variance", t.pitch_variance},
-        {"roll_max", t.roll_max},
-        {"pitch_max", t.pitch_max},
-        {"distance", dist},
-        {"walk_time", walked},
-        {"mean_speed", walked > 0 ? dist / walked : 0.0},
-        {"plans", plans},
-        {"mean_plan_adjustment", plan_adjustment_n_ ? plan_adjustment_sum_ / plan_adjustment_n_ : 0.0},
-        {"blind_steps", gait_ ? gait_->blind_steps : 0},
-        {"planned_steps", gait_ ? gait_->planned_steps : 0},
-        {"qp_failures", gait_ ? gait_->qp_failures : 0},
-        {"sensor_profile", sensor_profile_},
-        // the estimator against truth over the walk (NaN -> null when no /odometry was paired)
-        {"estimator_pos_drift_m", est.pos_drift_m},
-        {"estimator_pos_drift_pct", dist > 0 ? 100.0 * est.pos_drift_m / dist : std::nan("")},
-        {"estimator_yaw_drift_deg", est.yaw_drift_deg},
-        {"estimator_rp_rms_deg", est.rp_rms_deg},
-        {"estimator_roll_rms_deg", est.roll_rms_deg},
-        {"estimator_pitch_rms_deg", est.pitch_rms_deg},
-        {"estimator_vel_rms", est.vel_rms},
-        {"estimator_z_err_m", est.z_err_m},
-        {"estimator_pos_max_m", est.pos_max_m},
-        {"estimator_samples", est.samples},
-        {"estimator_messages", estimates_},
-        {"estimator_unpaired", pairer_.unpaired()},
-        {"estimator_pair_dt_max_ms", 1e3 * pairer_.maxStampDifference()},
-        // the elevation map against the true terrain, the estimate's error compensated
-        {"map_rmse_m", map_error_.rmse()},
-        {"map_bias_m", map_error_.bias()},
-        {"map_cells", map_error_.cells},
-        {"maps_compared", map_error_.maps},
-        {"maps_unpaired", maps_unpaired_},
-        {"map_edge_recall", map_error_.edgeRecall()},        // true edges found within 1 cell
-        {"map_edge_precision", map_error_.edgePrecision()},  // detected edges within 1 cell of a true edge
-        {"map_true_edges", map_error_.true_edges},
-        {"contact_msgs_dropped", contact_msgs_dropped_},
-    };
+    launch_configs::RunReport r;
+    r.label = label_;
+    r.terrain = terrain_path_;
+    r.result = reason;
+    r.sensor_profile = sensor_profile_;
+    r.walk = t;
+    r.distance = dist;
+    r.walk_time = walked;
+    for (const auto& kv : plan_status_) r.plan_status[int(kv.first)] = kv.second;
+    r.mean_plan_adjustment = plan_adjustment_n_ ? plan_adjustment_sum_ / plan_adjustment_n_ : 0.0;
+    r.blind_steps = gait_ ? gait_->blind_steps : 0;
+    r.planned_steps = gait_ ? gait_->planned_steps : 0;
+    r.qp_failures = gait_ ? gait_->qp_failures : 0;
+    r.estimator = estimator_error_.totals();
+    const launch_configs::EstimatorErrorMetrics::Totals& est = r.estimator;
+    r.estimator_messages = estimates_;
+    r.estimator_unpaired = pairer_.unpaired();
+    r.estimator_pair_dt_max_ms = 1e3 * pairer_.maxStampDifference();
+    r.map = map_error_;
+    r.maps_unpaired = maps_unpaired_;
+    r.contact_msgs_dropped = contact_msgs_dropped_;
+    r.extra["clock"] = "wall";
+    const nlohmann::ordered_json report = launch_configs::toJson(r);
     std::ofstream(output_) << report.dump(2) << "\n";
     ROS_INFO("walk_experiment: %s — %d slips, %d/%d edge touchdowns, %.3f m in %.1f s; estimator drift %.3f m, "
              "yaw %.2f deg; map RMSE %.4f m over %llu cells; wrote %s",

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <hexapod_control/controller.h>
+#include <hexapod_integration/perception_timeline.h>
 
 #include <hexapod_description/robot_description.h>
 #include <hexapod_sim/sensor_model.h>
@@ -37,6 +38,18 @@ struct Scenario {
   uint64_t sensor_seed = 1;          ///< noise and bias draws of the sensor model
   bool foot_switches = true;         ///< false: the robot has none (contact from the joint torques)
   Controller::Config controller;
+  /// The simulator's configuration (physics, actuators, spawn) instead of the defaults; its actuators are
+  /// used as they are (actuator_profile / actuators then do not apply). An empty spawn_q is the nominal stance.
+  std::optional<hexapod_sim::SimConfig> sim;
+  /// The whole sensor profile instead of SensorProfile::byName(sensor_profile) (foot_switches still applies).
+  std::optional<hexapod_sim::SensorProfile> sensors;
+  /// Perception and planning on the simulated timeline (the deterministic lockstep mode): camera -> map ->
+  /// plans with sim-time latencies. Set: the walk is perceptive (blind and use_true_heights are ignored).
+  std::optional<TimelineSetup> timeline;
+  /// The experimenter: called every tick before the controller's update with the truth; sets the command
+  /// and returns false to end the run. Set: `command`, `duration` windows and stop_at_x do not apply (the
+  /// run ends when it returns false, on a fall, or after settle_time + duration + tail_time).
+  std::function<bool(double t, const hexapod_sim::SimState&, const Controller&, VelocityCommand& cmd)> driver;
 };
 
 struct Result {
@@ -61,6 +74,7 @@ struct Result {
   double min_leg_clearance = 1e9;    ///< smallest surface distance between shapes of different legs [m]
   unsigned qp_failures = 0;
   unsigned steps = 0;
+  unsigned planned_steps = 0, blind_steps = 0;  ///< swings on a plan's targets / on Eq. 3's
   double final_x = 0.0;
   // The state estimator against ground truth over the command window (from the command start to its end):
   double est_pos_drift = 0.0;        ///< horizontal position error accrued over the walk [m]
@@ -70,6 +84,7 @@ struct Result {
   double est_vel_rms = 0.0;          ///< RMS of the velocity error norm over the walk [m/s]
   double est_z_err = 0.0;            ///< |height error| at the end of the walk [m]
   double tick_us_median = 0.0, tick_us_p99 = 0.0;  ///< controller update() wall time
+  TimelineStats timeline;            ///< with Scenario::timeline
 };
 
 /// Runs one scenario. `on_tick` (optional) sees every tick.
