@@ -1,6 +1,10 @@
 // hexapod_closed_loop: runs one closed-loop scenario (Bullet + controller, no ROS) and prints metrics.
 //   hexapod_closed_loop [--scenario stand|walk|turn|side|strips] [--seed N] [--vx V] [--vy V] [--wz W]
 //                       [--duration S] [--stop-x X] [--tsw S] [--hz M] [--no-wait] [--true-heights] [--set field=value] [--trace FILE]
+//                       [--terrain FILE] [--perceptive [--map-latency S] [--plan-latency S] [--serial]]
+//   --perceptive: camera -> elevation map -> foothold plans on the simulated timeline (PerceptionTimeline, the
+//   deterministic lockstep mode) with the cores' default configurations (the experiment's deterministic_walk
+//   reads the packages' YAML files instead).
 #include "hexapod_integration/closed_loop_harness.h"
 
 #include <cstdio>
@@ -90,6 +94,19 @@ int main(int argc, char** argv) {
     else if (a == "--no-foot-switches") s.foot_switches = false;
     else if (a == "--sensor-seed") s.sensor_seed = std::strtoull(next(), nullptr, 10);
     else if (a == "--trace") trace = next();
+    else if (a == "--terrain") s.terrain_file = next();
+    else if (a == "--perceptive") {
+      if (!s.timeline) s.timeline = TimelineSetup{};
+    } else if (a == "--map-latency") {
+      if (!s.timeline) s.timeline = TimelineSetup{};
+      s.timeline->map_latency = std::atof(next());
+    } else if (a == "--plan-latency") {
+      if (!s.timeline) s.timeline = TimelineSetup{};
+      s.timeline->plan_latency = std::atof(next());
+    } else if (a == "--serial") {
+      if (!s.timeline) s.timeline = TimelineSetup{};
+      s.timeline->parallel = false;
+    }
     else if (a == "--description-dir") desc_dir = next();
     else if (a == "--terrain-dir") terrain_dir = next();
     else {
@@ -111,7 +128,7 @@ int main(int argc, char** argv) {
     if (s.command.vy == 0.0) s.command.vy = 0.1;
     if (!dur_set) s.duration = 10.0;
   } else if (scenario == "strips") {
-    s.terrain_file = terrain_dir + "/strips.yaml";
+    if (s.terrain_file.empty()) s.terrain_file = terrain_dir + "/strips.yaml";
     if (!vx_set) s.command.vx = 0.15;
     if (!dur_set) s.duration = 30.0;
     if (s.stop_at_x > 1e8) s.stop_at_x = 3.0;
@@ -146,5 +163,12 @@ int main(int argc, char** argv) {
               r.tick_us_median, r.tick_us_p99, r.self_collision_samples, r.min_leg_clearance, s.sensor_profile.c_str(),
               r.est_pos_drift, r.est_pos_drift_pct, r.est_yaw_drift * 180 / M_PI, r.est_rp_rms * 180 / M_PI,
               r.est_vel_rms, r.est_z_err);
+  if (s.timeline)
+    std::printf("timeline: frames=%lu maps=%lu requests=%lu plans_applied=%lu plans_late=%lu no_map=%lu planned_steps=%u "
+                "blind_steps=%u waits=%lu wait_ms=%.0f render_ms=%.0f fusion_ms=%.0f plan_ms=%.1f\n",
+                (unsigned long)r.timeline.frames, (unsigned long)r.timeline.maps, (unsigned long)r.timeline.requests,
+                (unsigned long)r.timeline.plans_applied, (unsigned long)r.timeline.plans_late,
+                (unsigned long)r.timeline.plans_no_map, r.planned_steps, r.blind_steps, (unsigned long)r.timeline.waits,
+                r.timeline.wait_ms, r.timeline.render_ms, r.timeline.fusion_ms, r.timeline.plan_ms);
   return r.fell || !r.error.empty() ? 1 : 0;
 }

@@ -104,6 +104,8 @@ def run_once(mode, terrain, seed, out_dir, args, snapshots=None):
     launch_args += [f"{k}:={v}" for k, v in MODES[mode].items()]
     if args.max_rtf is not None:
         launch_args.append(f"max_real_time_factor:={args.max_rtf}")
+    # the deterministic lockstep mode (clock:=sim) by default; the demo's rviz needs the ROS stack (clock:=wall)
+    launch_args.append("clock:=wall" if snapshots else "clock:=sim")
     if snapshots:
         xvfb = Xvfb()
         env.update(DISPLAY=f":{xvfb.display}", LIBGL_ALWAYS_SOFTWARE="1")
