@@ -299,17 +299,27 @@ void parsePrimitive(const YAML::Node& p, Terrain* t, const Ctx& c, const std::st
       x += w / std::cos(yaw) + rng.uniform(gap.first, gap.second);
     }
   } else if (type == "stairs") {
+    // `count` steps up (rise and run drawn per step when given as ranges), a landing, and with `descend`
+    // the same steps mirrored down.
+    Rng rng(seedOf(p, c));
     const int count = static_cast<int>(num(p, "count", 5, c));
     if (count < 1 || count > 1000) c.fail("'count' must be in [1, 1000]");
-    const double rise = positive(p, "rise", 0.08, c), run = positive(p, "run", 0.3, c),
-                 width = positive(p, "width", 2.0, c), x0 = num(p, "start_x", 0.6, c);
+    const auto rise = range(p, "rise", {0.08, 0.08}, c), run = range(p, "run", {0.3, 0.3}, c);
+    if (!(rise.first > 0)) c.fail("'rise' must be > 0");
+    if (!(run.first > 0)) c.fail("'run' must be > 0");
+    const double width = positive(p, "width", 2.0, c), x0 = num(p, "start_x", 0.6, c);
     const double top = positive(p, "top_length", 1.0, c);
     const bool down = p["descend"] ? p["descend"].as<bool>() : false;
-    const double end = x0 + count * run + top;
+    std::vector<double> edge(count + 1, x0), z(count + 1, gz);  // edge[k-1]: start of step k; z[k]: its top
     for (int k = 1; k <= count; ++k) {
-      const double xs = x0 + (k - 1) * run;
-      const double xe = down ? end + (count - k + 1) * run : end;
-      t->boxes.push_back(makeBox(xs, xe, yc - 0.5 * width, yc + 0.5 * width, gz, gz + k * rise));
+      edge[k] = edge[k - 1] + rng.uniform(run.first, run.second);
+      z[k] = z[k - 1] + rng.uniform(rise.first, rise.second);
+    }
+    const double total_run = edge[count] - x0, end = edge[count] + top;
+    for (int k = 1; k <= count; ++k) {
+      const double xs = edge[k - 1];
+      const double xe = down ? end + total_run - (xs - x0) : end;
+      t->boxes.push_back(makeBox(xs, xe, yc - 0.5 * width, yc + 0.5 * width, gz, z[k]));
     }
   } else if (type == "stepping_stones") {
     Rng rng(seedOf(p, c));
@@ -317,19 +327,42 @@ void parsePrimitive(const YAML::Node& p, Terrain* t, const Ctx& c, const std::st
     const double pitch = positive(p, "spacing", 0.3, c), jitter = num(p, "jitter", 0.03, c);
     const auto size = range(p, "size", {0.15, 0.2}, c), height = range(p, "height", {0.1, 0.1}, c);
     const double yaw_jitter = num(p, "yaw_jitter", 0.2, c);
-    for (double x = xr[0] + 0.5 * pitch; x < xr[1]; x += pitch)
-      for (double y = yr[0] + 0.5 * pitch; y < yr[1]; y += pitch) {
-        const double s = rng.uniform(size.first, size.second), h = rng.uniform(height.first, height.second);
-        TerrainBox b = makeBox(-0.5 * s, 0.5 * s, -0.5 * s, 0.5 * s, gz, gz + h);
-        b.position.x() = x + rng.uniform(-jitter, jitter);
-        b.position.y() = y + rng.uniform(-jitter, jitter);
-        b.yaw = rng.uniform(-yaw_jitter, yaw_jitter);
-        t->boxes.push_back(b);
+    if (p["gap"]) {
+      // Gap layout: columns across x, each `size` deep, separated by a `gap`; in a column, stones `size` wide
+      // separated by a `gap` (every size, gap and height drawn per element); no jitter or yaw, so every pit
+      // between two neighbours is exactly a drawn gap. Rows are staggered per column.
+      const auto gap = range(p, "gap", {0.08, 0.12}, c);
+      if (!(size.first > 0)) c.fail("'size' must be > 0");
+      for (double x = xr[0]; x < xr[1];) {
+        const double depth = std::min(rng.uniform(size.first, size.second), xr[1] - x);
+        for (double y = yr[0] - rng.uniform(0.0, size.second); y < yr[1];) {
+          const double w = rng.uniform(size.first, size.second), h = rng.uniform(height.first, height.second);
+          const double y0 = std::max(y, yr[0]), y1 = std::min(y + w, yr[1]);
+          if (y1 - y0 > 1e-3) t->boxes.push_back(makeBox(x, x + depth, y0 + yc, y1 + yc, gz, gz + h));
+          y += w + rng.uniform(gap.first, gap.second);
+        }
+        x += depth + rng.uniform(gap.first, gap.second);
       }
+    } else {
+      for (double x = xr[0] + 0.5 * pitch; x < xr[1]; x += pitch)
+        for (double y = yr[0] + 0.5 * pitch; y < yr[1]; y += pitch) {
+          const double s = rng.uniform(size.first, size.second), h = rng.uniform(height.first, height.second);
+          TerrainBox b = makeBox(-0.5 * s, 0.5 * s, -0.5 * s, 0.5 * s, gz, gz + h);
+          b.position.x() = x + rng.uniform(-jitter, jitter);
+          b.position.y() = y + yc + rng.uniform(-jitter, jitter);
+          b.yaw = rng.uniform(-yaw_jitter, yaw_jitter);
+          t->boxes.push_back(b);
+        }
+    }
     if (p["platform"]) {  // a flat start platform at the stones' mean height, e.g. [x0, x1]
       const Eigen::VectorXd pl = vec(p, "platform", 2, c);
       const double h = 0.5 * (height.first + height.second);
-      t->boxes.push_back(makeBox(pl[0], pl[1], yr[0], yr[1], gz, gz + h));
+      t->boxes.push_back(makeBox(pl[0], pl[1], yr[0] + yc, yr[1] + yc, gz, gz + h));
+    }
+    if (p["exit_platform"]) {  // the same after the field, e.g. [x0, x1]
+      const Eigen::VectorXd pl = vec(p, "exit_platform", 2, c);
+      const double h = 0.5 * (height.first + height.second);
+      t->boxes.push_back(makeBox(pl[0], pl[1], yr[0] + yc, yr[1] + yc, gz, gz + h));
     }
   } else if (type == "random_blocks") {
     Rng rng(seedOf(p, c));
@@ -343,7 +376,7 @@ void parsePrimitive(const YAML::Node& p, Terrain* t, const Ctx& c, const std::st
       const double h = rng.uniform(height.first, height.second);
       TerrainBox b = makeBox(-0.5 * sx, 0.5 * sx, -0.5 * sy, 0.5 * sy, gz, gz + h);
       b.position.x() = rng.uniform(xr[0], xr[1]);
-      b.position.y() = rng.uniform(yr[0], yr[1]);
+      b.position.y() = yc + rng.uniform(yr[0], yr[1]);
       b.yaw = rng.uniform(-M_PI, M_PI);
       t->boxes.push_back(b);
     }
@@ -363,6 +396,15 @@ void parsePrimitive(const YAML::Node& p, Terrain* t, const Ctx& c, const std::st
     const double top = gz + length * std::tan(angle);
     if (plateau > 0 && top > gz)
       t->boxes.push_back(makeBox(x0 + length, x0 + length + plateau, yc - 0.5 * width, yc + 0.5 * width, gz, top));
+    if (p["descend"] && p["descend"].as<bool>()) {
+      // the same ramp down after the plateau: from (x0 + length + plateau, top) to the ground
+      const Eigen::Vector3d ud(std::cos(angle), 0, -std::sin(angle)), wd(std::sin(angle), 0, std::cos(angle));
+      TerrainBox d;
+      d.size = b.size;
+      d.position = Eigen::Vector3d(x0 + length + std::max(plateau, 0.0), yc, top) + 0.5 * ls * ud - 0.5 * thick * wd;
+      d.pitch = angle;
+      t->boxes.push_back(d);
+    }
   } else {
     c.fail("unknown primitive type '" + type +
            "' (box, heightmap, strips, stairs, stepping_stones, random_blocks, slope)");

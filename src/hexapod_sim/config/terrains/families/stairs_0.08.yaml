@@ -1,0 +1,14 @@
+# Stairs up then down (family "stairs", difficulty = the rise, 0.08 m): four steps of 0.07-0.08 m rise
+# and 0.30 m run (+-2 cm), a 1 m landing, the same four steps down; 1 m of flat first.
+name: stairs_0.08
+ground: {z: 0.0}
+primitives:
+  - type: stairs
+    seed: 1
+    start_x: 1.0
+    rise: [0.07, 0.08]
+    run: [0.28, 0.32]
+    count: 4
+    width: 2.0
+    top_length: 1.0
+    descend: true
