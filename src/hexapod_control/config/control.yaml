@@ -10,10 +10,19 @@ gait:
   # (A lifts off at 0, B at 0.5)
   wait_for_touchdown: true  # next tripod lifts only after the landing one touched down...
   max_touchdown_wait: 0.3   # ... waiting at most this [s]
+  hold_after_wait: true     # past the wait with a leg still in the air (its search found no ground within
+                            # swing/max_search_depth): hold, with the body stopped, until it lands (safe hold);
+                            # false: the next tripod lifts anyway
 swing:
   step_height: 0.15         # h_z [m] (strips are 0.12 m)
   search_speed: 1.5         # downward search after the swing [m/s]
   max_search_depth: 0.3     # [m]
+  terrain_aware: true       # perceptive mode: the swing clears the terrain heights between lift-off and target
+                            # (apex above the highest cell + margin, up first, down over the target); blind
+                            # mode (no heights) keeps the Eq. 13 cycloid
+  terrain_margin: 0.04      # [m] foot bottom above the highest terrain along the swing, [0, 0.2]
+  terrain_max_lift: 0.3     # [m] apex at most this above the higher end point, [0.02, 0.5]
+  terrain_sample_step: 0.01 # [m] profile sampling along the swing, (0, 0.1]
   impedance_kp: [300.0, 300.0, 300.0]   # Eq. 15 {L}K_P [N/m]
   impedance_kd: [5.0, 5.0, 5.0]         # Eq. 15 {L}K_D [N s/m]
 cbc:
@@ -34,6 +43,13 @@ body:
   max_lead: 0.08            # [m]
   max_yaw_lead: 0.2         # [rad]
   height_time_constant: 0.3 # [s]
+  follow_terrain: true      # perceptive mode: height, pitch and roll follow the LSQ plane through the support
+                            # points and swing targets when it is stairs or a slope (both tests below); on
+                            # rough ground the body stays level at the mean stance height
+  tilt_min_r2: 0.85         # [-] the plane explains at least this of the targets' height variance, [0, 1]
+  tilt_min_slope: 0.08      # [-] and is at least this steep (4.6 deg), [0, 2]
+  max_tilt: 0.35            # [rad] bound of the commanded roll and pitch, [0, 0.6]
+  tilt_time_constant: 0.3   # [s] low-pass of the commanded roll and pitch, [0, 10]
 joints:
   swing_kp: 150.0
   swing_kd: 3.0             # >= 6 saturates the knee

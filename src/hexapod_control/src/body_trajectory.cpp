@@ -22,6 +22,10 @@ void BodyTrajectory::Config::validate() const {
   requireRangeOpenLow("body.max_lead", max_lead, 0.0, 1.0, "m");
   requireRangeOpenLow("body.max_yaw_lead", max_yaw_lead, 0.0, 1.5, "rad");
   requireRange("body.height_time_constant", height_time_constant, 0.0, 10.0, "s");
+  requireRange("body.tilt_min_r2", tilt_min_r2, 0.0, 1.0, "");
+  requireRange("body.tilt_min_slope", tilt_min_slope, 0.0, 2.0, "");
+  requireRange("body.max_tilt", max_tilt, 0.0, 0.6, "rad");
+  requireRange("body.tilt_time_constant", tilt_time_constant, 0.0, 10.0, "s");
 }
 
 BodyTrajectory::BodyTrajectory(const Config& config) : config_(config) { config_.validate(); }
@@ -30,6 +34,7 @@ void BodyTrajectory::reset(const Eigen::Vector3d& position, double yaw, double g
   ref_ = position;
   yaw_ = yaw;
   ground_z_ = ground_z;
+  roll_ = pitch_ = 0.0;
   vx_ = vy_ = yaw_rate_ = 0.0;
   corr_from_ = corr_to_ = Eigen::Vector3d::Zero();
   corr_t_ = corr_duration_ = 0.0;
@@ -50,6 +55,11 @@ Eigen::Vector3d BodyTrajectory::correctionOffset() const {
 
 BodyState BodyTrajectory::update(double dt, const VelocityCommand& cmd, const Eigen::Vector3d& measured,
                                  double measured_yaw, double ground_z) {
+  return update(dt, cmd, measured, measured_yaw, ground_z, 0.0, 0.0);
+}
+
+BodyState BodyTrajectory::update(double dt, const VelocityCommand& cmd, const Eigen::Vector3d& measured,
+                                 double measured_yaw, double ground_z, double roll, double pitch) {
   vx_ = approach(vx_, cmd.vx, config_.max_accel * dt);
   vy_ = approach(vy_, cmd.vy, config_.max_accel * dt);
   yaw_rate_ = approach(yaw_rate_, cmd.yaw_rate, config_.max_yaw_accel * dt);
@@ -76,7 +86,13 @@ BodyState BodyTrajectory::update(double dt, const VelocityCommand& cmd, const Ei
   const Eigen::Vector3d c = correctionOffset();
   desired_.position = Eigen::Vector3d(ref_.x() + c.x(), ref_.y() + c.y(), ground_z_ + config_.body_height);
   desired_.velocity = v + corr_v;
+  const double at = config_.tilt_time_constant > 0 ? std::min(1.0, dt / config_.tilt_time_constant) : 1.0;
+  roll_ += at * (std::clamp(roll, -config_.max_tilt, config_.max_tilt) - roll_);
+  pitch_ += at * (std::clamp(pitch, -config_.max_tilt, config_.max_tilt) - pitch_);
   desired_.rotation = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (roll_ != 0.0 || pitch_ != 0.0)
+    desired_.rotation = desired_.rotation * Eigen::AngleAxisd(pitch_, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                        Eigen::AngleAxisd(roll_, Eigen::Vector3d::UnitX()).toRotationMatrix();
   desired_.angular_velocity = desiredAngularVelocity();
   return desired_;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -134,6 +135,60 @@ Eigen::Vector3d Controller::stancePlane() const {
   return Eigen::Vector3d(z / static_cast<double>(pts.size()), 0.0, 0.0);
 }
 
+double Controller::footprintHeight(double x, double y, double radius) const {
+  double top = std::numeric_limits<double>::quiet_NaN();
+  const double offsets[5][2] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (const auto& o : offsets) {
+    const double h = heightAt(x + radius * o[0], y + radius * o[1]);
+    if (std::isfinite(h)) top = std::isfinite(top) ? std::max(top, h) : h;
+  }
+  return top;
+}
+
+Eigen::Vector3d Controller::plannedTarget(int leg, const Eigen::Vector3d& foothold) const {
+  // A plan's z is the terrain surface (the elevation layer, interpolated); the swing target is the foot centre:
+  // the highest terrain under the foot sphere plus its radius (an interpolated height on a riser's edge lies
+  // between the two levels, inside the step).
+  const double r = robot_.legs[leg].foot_radius;
+  Eigen::Vector3d p = foothold;
+  const double h = footprintHeight(p.x(), p.y(), r);
+  if (std::isfinite(h)) p.z() = h + r;
+  else if (std::isfinite(foothold.z())) p.z() = foothold.z() + r;
+  else p.z() = legs_[leg].preplanned.z();
+  return p;
+}
+
+Controller::Posture Controller::terrainPosture(double yaw) const {
+  Posture p;
+  if (!config_.body.follow_terrain || !(map_ || height_)) return p;
+  // The plane through the support points of the stance legs and the targets of the swinging ones.
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(legs_.size());
+  for (const auto& l : legs_) pts.push_back(l.target);
+  const Eigen::Vector3d plane = FootholdPreplanner::fitPlane(pts);
+  double mean = 0.0;
+  for (const auto& q : pts) mean += q.z();
+  mean /= static_cast<double>(pts.size());
+  double ss_tot = 0.0, ss_res = 0.0;
+  for (const auto& q : pts) {
+    ss_tot += (q.z() - mean) * (q.z() - mean);
+    const double r = q.z() - (plane[0] + plane[1] * q.x() + plane[2] * q.y());
+    ss_res += r * r;
+  }
+  p.r2 = ss_tot > 1e-8 ? 1.0 - ss_res / ss_tot : 0.0;
+  p.slope = std::hypot(plane[1], plane[2]);
+  if (p.r2 < config_.body.tilt_min_r2 || p.slope < config_.body.tilt_min_slope) return p;
+  // Stairs or a slope: follow the plane (heading frame: along = pitch, across = roll).
+  const BodyState& e = estimator_.estimate();
+  const double along = plane[1] * std::cos(yaw) + plane[2] * std::sin(yaw);
+  const double across = -plane[1] * std::sin(yaw) + plane[2] * std::cos(yaw);
+  p.tilted = true;
+  p.pitch = -std::atan(along);
+  p.roll = std::atan(across);
+  p.ground_z = plane[0] + plane[1] * e.position.x() + plane[2] * e.position.y() - robot_.legs[0].foot_radius;
+  return p;
+}
+
 Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
   const BodyState& e = estimator_.estimate();
   const Eigen::Vector3d p = preplanner_.preplan(e.position, e.rotation, nominalFoot(leg), e.velocity,
@@ -193,6 +248,11 @@ void Controller::onLiftOff(const std::vector<int>& lifted, double t) {
     l.planned_target = false;
     swing_start_time_[i] = t;
     l.preplanned = preplannedTarget(i, 0.0);
+    // Perceptive mode: the swing is planned over the terrain heights; blind: the Eq. 13 cycloid.
+    if (config_.swing.terrain_aware && (map_ || height_))
+      l.trajectory.setTerrain([this](double x, double y) { return heightAt(x, y); }, robot_.legs[i].foot_radius);
+    else
+      l.trajectory.setTerrain(HeightFunction(), robot_.legs[i].foot_radius);
     l.trajectory.start(l.foot, l.preplanned, config_.gait.swing_duration);
     req.legs.push_back(i);
     req.preplanned.push_back(l.preplanned);
@@ -216,10 +276,11 @@ Controller::PlanVerdict Controller::applyPlan(unsigned step_id, const std::vecto
   for (size_t k = 0; k < legs.size(); ++k) {
     const int i = legs[k];
     if (i < 0 || i >= robot_.numLegs() || legs_[i].mode != LegMode::kSwing || !footholds[k].allFinite()) continue;
+    const Eigen::Vector3d target = plannedTarget(i, footholds[k]);
     legs_[i].planned_target = true;
-    legs_[i].trajectory.retarget(footholds[k]);
-    legs_[i].target = footholds[k];
-    opt.push_back(footholds[k]);
+    legs_[i].trajectory.retarget(target, t_prev_ - swing_start_time_[i]);
+    legs_[i].target = target;
+    opt.push_back(target);
     pre.push_back(legs_[i].preplanned);
     remaining = std::max(remaining, config_.gait.swing_duration * (1.0 - gait_.swingPhase(i)));
   }
@@ -374,7 +435,7 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     l.swing_phase = gait_.swingPhase(i);
     if (l.mode == LegMode::kSwing && !l.planned_target) {
       l.preplanned = preplannedTarget(i, gait_.swingTime(i));
-      l.trajectory.retarget(l.preplanned);
+      l.trajectory.retarget(l.preplanned, t - swing_start_time_[i]);
     }
     const bool late = l.mode == LegMode::kSearch ||
                       (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
@@ -386,9 +447,14 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     }
   }
 
-  // Body trajectory (Eq. 12 corrections are added by applyPlan()).
+  // Body trajectory (Eq. 12 corrections are added by applyPlan()); perceptive mode: posture over stairs/slopes.
   const Eigen::Vector3d plane = stancePlane();
-  body_target_ = body_.update(dt, cmd_, e.position, yawOf(R), plane[0] - robot_.legs[0].foot_radius);
+  posture_ = terrainPosture(yawOf(R));
+  // Safe hold (a leg found no ground within its search and the touchdown wait): the body stops too.
+  const VelocityCommand body_cmd = gait_.holding() ? VelocityCommand() : cmd_;
+  body_target_ = posture_.tilted ? body_.update(dt, body_cmd, e.position, yawOf(R), posture_.ground_z, posture_.roll,
+                                                posture_.pitch)
+                                 : body_.update(dt, body_cmd, e.position, yawOf(R), plane[0] - robot_.legs[0].foot_radius);
 
   // CBC over the stance legs (Eq. 16-21).
   stance_idx_.clear();

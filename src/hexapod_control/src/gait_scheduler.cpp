@@ -63,12 +63,16 @@ bool GaitScheduler::active() const {
   return running_ || std::any_of(swing_.begin(), swing_.end(), [](bool b) { return b; });
 }
 
-bool GaitScheduler::canFire(const std::vector<bool>& landed) const {
-  if (!walking_) return false;
-  if (!config_.wait_for_touchdown || wait_ >= config_.max_touchdown_wait) return true;
+bool GaitScheduler::allLanded(const std::vector<bool>& landed) const {
   for (int i = 0; i < n_; ++i)
     if (!swing_[i] && !liftsAt(i, tau_) && !landed[i]) return false;
   return true;
+}
+
+bool GaitScheduler::canFire(const std::vector<bool>& landed) const {
+  if (!walking_) return false;
+  if (!config_.wait_for_touchdown || allLanded(landed)) return true;
+  return wait_ >= config_.max_touchdown_wait && !config_.hold_after_wait;
 }
 
 void GaitScheduler::update(double dt, const std::vector<bool>& landed) {
@@ -83,9 +87,15 @@ void GaitScheduler::update(double dt, const std::vector<bool>& landed) {
       if (!canFire(landed)) {
         if (!walking_) {
           running_ = false;
+          holding_ = false;
         } else if (!waited) {
           wait_ += dt;
           waited = true;
+          if (config_.wait_for_touchdown && config_.hold_after_wait && wait_ >= config_.max_touchdown_wait &&
+              !holding_) {
+            holding_ = true;
+            ++holds_;
+          }
         }
         return;
       }
@@ -96,6 +106,7 @@ void GaitScheduler::update(double dt, const std::vector<bool>& landed) {
         }
       pending_ = false;
       wait_ = 0.0;
+      holding_ = false;
       ++steps_;
     }
     if (remaining <= 1e-15) break;

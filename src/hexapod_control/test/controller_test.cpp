@@ -7,6 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
 using hexapod_control::Controller;
 using hexapod_control::SensorData;
 using hexapod_control::VelocityCommand;
@@ -229,4 +234,106 @@ TEST(Controller, FootSwitchesDecideContactWhenPresent) {
   feed(c, s, t, cfg.contact.debounce);
   EXPECT_FALSE(c.legs()[2].contact);
   EXPECT_TRUE(c.legs()[1].contact);
+}
+
+TEST(Controller, PlannedFootholdBecomesTheFootCentreOverTheHighestTerrainUnderTheFoot) {
+  // A plan's z is the terrain surface (planner: the elevation layer, interpolated); the swing target is the
+  // foot centre: the highest terrain under the foot sphere + its radius, from the controller's heights.
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  cfg.body.max_lead = 0.5;
+  Standing r(cfg);
+  auto& [c, s, t, reqs] = r;
+  double edge = 1e9;  // a 0.10 m step up beyond x = edge; unknown (NaN) for y < -0.5
+  c.setHeightFunction([&edge](double x, double y) {
+    if (y < -0.5) return std::numeric_limits<double>::quiet_NaN();
+    return x >= edge ? 0.10 : 0.0;
+  });
+  r.startWalking(0.2);
+  ASSERT_EQ(reqs.size(), 1u);
+  const auto& legs = reqs[0].legs;
+  const double radius = hexapod_control::test::robot().legs[0].foot_radius;
+  ASSERT_GT(radius, 0.0);
+  std::vector<Eigen::Vector3d> plan = reqs[0].preplanned;
+  // leg 0: well on the step; leg 1: 1 cm before the riser (the sphere rests on its edge); leg 2: in the unknown
+  edge = plan[0].x() - 0.1;
+  plan[0].z() = 0.10;
+  plan[1] = Eigen::Vector3d(edge - 0.01, plan[1].y(), 0.05);  // the planner's interpolated height on the edge
+  plan[2] = Eigen::Vector3d(plan[2].x(), -0.6, 0.03);
+  ASSERT_EQ(c.applyPlan(reqs[0].step_id, legs, plan), Controller::PlanVerdict::kApplied);
+  EXPECT_NEAR(c.legs()[legs[0]].target.z(), 0.10 + radius, 1e-12);
+  EXPECT_NEAR(c.legs()[legs[1]].target.z(), 0.10 + radius, 1e-12);
+  EXPECT_NEAR(c.legs()[legs[1]].target.x(), edge - 0.01, 1e-12);  // x, y stay the plan's
+  EXPECT_NEAR(c.legs()[legs[2]].target.z(), 0.03 + radius, 1e-12);
+  // the swing ends there
+  EXPECT_LT((c.legs()[legs[0]].trajectory.target() - c.legs()[legs[0]].target).norm(), 1e-12);
+  EXPECT_TRUE(c.legs()[legs[0]].trajectory.terrainPlan().active);  // perceptive: the terrain-aware swing
+}
+
+namespace {
+/// The sensors of a robot standing still with its feet at body-frame heights nominal + dz[i] (IK), each
+/// carrying 40 N.
+SensorData standingOn(const Controller& c, const std::vector<double>& dz) {
+  SensorData s = c.nominalStandingSensors();
+  const auto& robot = hexapod_control::test::robot();
+  for (int i = 0; i < robot.numLegs(); ++i) {
+    Eigen::Vector3d q;
+    const Eigen::Vector3d foot = c.nominalFoot(i) + Eigen::Vector3d(0, 0, dz[i]);
+    c.kinematics(i).inverse(foot - robot.legs[i].hip_position, q);
+    s.q.segment<3>(3 * i) = q;
+    s.tau.segment<3>(3 * i) = c.kinematics(i).jacobian(q).transpose() * Eigen::Vector3d(0, 0, -40.0);
+  }
+  return s;
+}
+double pitchOf(const Eigen::Matrix3d& r) { return std::asin(std::clamp(-r(2, 0), -1.0, 1.0)); }
+double rollOf(const Eigen::Matrix3d& r) { return std::atan2(r(2, 1), r(2, 2)); }
+}  // namespace
+
+TEST(Controller, BodyFollowsStairsAndSlopesButStaysLevelOnRoughGround) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  const auto& robot = hexapod_control::test::robot();
+  auto run = [&](const std::vector<double>& dz, bool perceptive) {
+    auto c = std::make_unique<Controller>(robot, cfg);
+    if (perceptive) c->setHeightFunction([](double, double) { return 0.0; });
+    SensorData s = standingOn(*c, dz);
+    double t = 0.0;
+    feed(*c, s, t, cfg.estimator.init_duration + 3.0);  // initialise, stand, settle the low-passes
+    EXPECT_EQ(c->mode(), Controller::Mode::kStanding);
+    return c;
+  };
+  // feet on a 0.2 slope rising ahead and a 0.1 slope rising to the left (body frame = world, yaw 0)
+  std::vector<double> slope(6);
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d p = Controller(robot, cfg).nominalFoot(i);
+    slope[i] = 0.2 * p.x() + 0.1 * p.y();
+  }
+  {
+    const auto c = run(slope, true);
+    EXPECT_TRUE(c->posture().tilted);
+    EXPECT_NEAR(c->posture().r2, 1.0, 1e-6);
+    EXPECT_NEAR(c->posture().pitch, -std::atan(0.2), 2e-3);  // nose up
+    EXPECT_NEAR(c->posture().roll, std::atan(0.1), 2e-3);    // left side up
+    EXPECT_NEAR(pitchOf(c->bodyTarget().rotation), -std::atan(0.2), 5e-3);
+    EXPECT_NEAR(rollOf(c->bodyTarget().rotation), std::atan(0.1), 5e-3);
+  }
+  {  // the same blind (no terrain heights): the paper's level body
+    const auto c = run(slope, false);
+    EXPECT_FALSE(c->posture().tilted);
+    EXPECT_EQ(pitchOf(c->bodyTarget().rotation), 0.0);
+    EXPECT_EQ(rollOf(c->bodyTarget().rotation), 0.0);
+  }
+  {  // rough: heights uncorrelated with position (a tripod on blocks) -> level
+    const auto c = run({0.06, 0.0, 0.06, 0.0, 0.06, 0.0}, true);
+    EXPECT_FALSE(c->posture().tilted);
+    EXPECT_LT(c->posture().r2, cfg.body.tilt_min_r2);
+    EXPECT_EQ(pitchOf(c->bodyTarget().rotation), 0.0);
+  }
+  {  // the front pair alone on a strip / first step (R^2 0.75): level
+    std::vector<double> front(6, 0.0);
+    for (int i = 0; i < 6; ++i)
+      if (Controller(robot, cfg).nominalFoot(i).x() > 0.1) front[i] = 0.12;
+    const auto c = run(front, true);
+    EXPECT_FALSE(c->posture().tilted) << c->posture().r2;
+  }
 }

@@ -64,6 +64,7 @@ TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
   c.swing_duration = 0.3;
   c.stance_duration = 0.3;
   c.max_touchdown_wait = 0.1;
+  c.hold_after_wait = false;  // the wait alone (the safe hold is tested below)
   GaitScheduler g(c, 6);
   g.setWalking(true);
   std::vector<bool> landed(6, true);
@@ -90,6 +91,57 @@ TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
   int k = 0;
   for (; k < 1000 && !g2.isSwing(kB[0]); ++k) g2.update(dt, kAllLanded);
   EXPECT_NEAR(k * dt, 0.3, 1.5 * dt);
+}
+
+TEST(GaitScheduler, SafeHoldPastTheWaitUntilTheLegLands) {
+  GaitScheduler::Config c = tripodConfig();
+  c.swing_duration = 0.3;
+  c.stance_duration = 0.3;
+  c.max_touchdown_wait = 0.1;
+  ASSERT_TRUE(c.hold_after_wait);  // the default
+  GaitScheduler g(c, 6);
+  g.setWalking(true);
+  std::vector<bool> landed(6, true);
+  const double dt = 0.001;
+  for (int k = 0; k < 300; ++k) {
+    for (int i : kA) landed[i] = !g.isSwing(i);
+    g.update(dt, landed);
+  }
+  // One A leg never finds ground: B does not lift within the wait, nor after it (2 s); the hold is counted once.
+  landed = std::vector<bool>(6, true);
+  landed[kA[1]] = false;
+  int k = 0;
+  for (; k < 2000; ++k) {
+    g.update(dt, landed);
+    for (int i : kB) ASSERT_FALSE(g.isSwing(i)) << "B lifted at " << k * dt << " s with an A leg in the air";
+    if (k * dt < 0.1 - 2.5 * dt) {
+      EXPECT_FALSE(g.holding()) << k;
+    }
+  }
+  EXPECT_TRUE(g.holding());
+  EXPECT_EQ(g.holds(), 1u);
+  // The leg lands: B lifts at the next update, the hold ends.
+  landed[kA[1]] = true;
+  g.update(dt, landed);
+  for (int i : kB) EXPECT_TRUE(g.isSwing(i)) << i;
+  EXPECT_FALSE(g.holding());
+  EXPECT_EQ(g.holds(), 1u);
+  // A stop requested during a hold stops the gait (and ends the hold).
+  GaitScheduler h(c, 6);
+  h.setWalking(true);
+  landed = std::vector<bool>(6, true);
+  for (int j = 0; j < 300; ++j) {
+    for (int i : kA) landed[i] = !h.isSwing(i);
+    h.update(dt, landed);
+  }
+  landed = std::vector<bool>(6, true);
+  landed[kA[0]] = false;
+  for (int j = 0; j < 500; ++j) h.update(dt, landed);
+  ASSERT_TRUE(h.holding());
+  h.setWalking(false);
+  h.update(dt, landed);
+  EXPECT_FALSE(h.holding());
+  EXPECT_FALSE(h.active());
 }
 
 TEST(GaitScheduler, StopFinishesTheSwingThenHolds) {

@@ -312,13 +312,16 @@ void parsePrimitive(const YAML::Node& p, Terrain* t, const Ctx& c, const std::st
     const bool down = p["descend"] ? p["descend"].as<bool>() : false;
     std::vector<double> edge(count + 1, x0), z(count + 1, gz);  // edge[k-1]: start of step k; z[k]: its top
     for (int k = 1; k <= count; ++k) {
-      edge[k] = edge[k - 1] + rng.uniform(run.first, run.second);
-      z[k] = z[k - 1] + rng.uniform(rise.first, rise.second);
+      // a scalar run / rise: exact multiples (no round-off accumulated over the steps)
+      edge[k] = run.first == run.second ? x0 + k * run.first : edge[k - 1] + rng.uniform(run.first, run.second);
+      z[k] = rise.first == rise.second ? gz + k * rise.first : z[k - 1] + rng.uniform(rise.first, rise.second);
     }
     const double total_run = edge[count] - x0, end = edge[count] + top;
     for (int k = 1; k <= count; ++k) {
       const double xs = edge[k - 1];
-      const double xe = down ? end + total_run - (xs - x0) : end;
+      const double xe = !down ? end
+                        : run.first == run.second ? end + (count - k + 1) * run.first
+                                                  : end + total_run - (xs - x0);
       t->boxes.push_back(makeBox(xs, xe, yc - 0.5 * width, yc + 0.5 * width, gz, z[k]));
     }
   } else if (type == "stepping_stones") {

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
+#include <algorithm>
 
 using namespace hexapod_sim;
 
@@ -214,10 +216,13 @@ TEST_P(FamilyTerrain, LoadsMatchesRayCastsAndStartsFlat) {
   const double z0 = terrainHeightAt(t, 0.0, 0.0);
   for (double x = -0.2; x <= 0.8; x += 0.01)
     for (double y = -0.5; y <= 0.5; y += 0.05) ASSERT_NEAR(terrainHeightAt(t, x, y), z0, 1e-9) << x << " " << y;
-  // something to walk over within the 4.5 m walk
-  double highest = z0;
-  for (double x = 1.0; x <= 4.5; x += 0.01) highest = std::max(highest, terrainHeightAt(t, x, 0.0));
-  EXPECT_GT(highest, z0 + 0.05);
+  // something to walk over within the 4.5 m walk: heights spread over more than 5 cm
+  double highest = -1e9, lowest = 1e9;
+  for (double x = 1.0; x <= 4.5; x += 0.01) {
+    highest = std::max(highest, terrainHeightAt(t, x, 0.0));
+    lowest = std::min(lowest, terrainHeightAt(t, x, 0.0));
+  }
+  EXPECT_GT(highest - lowest, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(All, FamilyTerrain,
@@ -254,9 +259,9 @@ TEST(TerrainFamilies, StairsRiseRunAndDescentFollowTheParameters) {
       EXPECT_NEAR(lv[8 - k].second, lv[k].second, 1e-9) << name << " step " << k;
     }
     EXPECT_NEAR(lv[8].second, 0.0, 1e-9);
-    // the landing: the last run plus top_length
-    EXPECT_GT(lv[5].first - lv[4].first, 1.0 + 0.28 - 0.004);
-    EXPECT_LT(lv[5].first - lv[4].first, 1.0 + 0.32 + 0.004);
+    // the top step: its run up, top_length, its run down
+    EXPECT_GT(lv[5].first - lv[4].first, 1.0 + 2 * 0.28 - 0.004);
+    EXPECT_LT(lv[5].first - lv[4].first, 1.0 + 2 * 0.32 + 0.004);
   }
   // a scalar rise and run stay exact (the shipped 6 cm stairs)
   const Terrain s = parseTerrainYaml("primitives: [{type: stairs, seed: 9, start_x: 1.0, rise: 0.1, run: 0.5, count: 2}]");
@@ -302,19 +307,39 @@ TEST(TerrainFamilies, SteppingStoneGapsAndPitsFollowTheParameters) {
         const double h = terrainHeightAt(t, x, y);
         if (low(h)) {
           EXPECT_NEAR(h, 0.0, 1e-9);  // the pit floor
-          // no pit wider than gap_max: along x or along y it is bounded by stones within gap_max
-          auto len = [&](bool along_x) {
-            auto f = [&](double s) { return along_x ? terrainHeightAt(t, x + s, y) : terrainHeightAt(t, x, y + s); };
-            double a = 0, b = 0;
-            while (a < 0.5 && low(f(-a))) a += 0.002;
-            while (b < 0.5 && low(f(b))) b += 0.002;
-            return a + b;
-          };
-          EXPECT_LT(std::min(len(true), len(false)), gap_max + 0.006) << name << " at " << x << " " << y;
         } else {
           lowest_top = std::min(lowest_top, h);
           highest_top = std::max(highest_top, h);
         }
+      }
+    }
+    // The layout: columns across x, consecutive columns gap_min..gap_max apart; in a column, consecutive stones
+    // gap_min..gap_max apart; the pit floor (the ground) at the middle of every gap.
+    std::map<long, std::vector<std::pair<double, double>>> columns;  // x0 [mm] -> stones' (y0, y1)
+    std::map<long, double> column_end;
+    for (const auto& box : t.boxes) {
+      if (box.position.x() < 1.0 || box.position.x() > 5.0) continue;  // the platforms
+      const long x0 = std::lround((box.position.x() - 0.5 * box.size.x()) * 1000);
+      columns[x0].emplace_back(box.position.y() - 0.5 * box.size.y(), box.position.y() + 0.5 * box.size.y());
+      column_end[x0] = box.position.x() + 0.5 * box.size.x();
+    }
+    ASSERT_GT(columns.size(), 12u) << name;
+    double prev_end = std::nan("");
+    for (auto& [x0, stones] : columns) {
+      const double x = x0 / 1000.0;
+      if (std::isfinite(prev_end)) {
+        EXPECT_GE(x - prev_end, gap_min - 1e-6) << name << " column gap at x " << x;
+        EXPECT_LE(x - prev_end, gap_max + 1e-6) << name << " column gap at x " << x;
+        EXPECT_NEAR(terrainHeightAt(t, 0.5 * (x + prev_end), 0.0), 0.0, 1e-9);
+      }
+      prev_end = column_end[x0];
+      std::sort(stones.begin(), stones.end());
+      ASSERT_GE(stones.size(), 4u);
+      for (size_t k = 1; k < stones.size(); ++k) {
+        const double g = stones[k].first - stones[k - 1].second;
+        EXPECT_GE(g, gap_min - 1e-6) << name << " x " << x;
+        EXPECT_LE(g, gap_max + 1e-6) << name << " x " << x;
+        EXPECT_NEAR(terrainHeightAt(t, x + 0.01, 0.5 * (stones[k].first + stones[k - 1].second)), 0.0, 1e-9);
       }
     }
     EXPECT_GT(pits, 100);

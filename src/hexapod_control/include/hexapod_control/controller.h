@@ -82,6 +82,17 @@ class Controller {
     SwingTrajectory trajectory;
   };
 
+  /// The body posture over the terrain (perceptive mode, body.follow_terrain): the LSQ plane through the six
+  /// legs' support points / swing targets; `tilted` when it is stairs or a slope (r2 >= body.tilt_min_r2 and
+  /// slope >= body.tilt_min_slope), else the body stays level at the mean stance height.
+  struct Posture {
+    bool tilted = false;
+    double r2 = 0.0;        ///< coefficient of determination of the plane fit [-]
+    double slope = 0.0;     ///< |gradient| of the plane [-]
+    double ground_z = 0.0;  ///< the plane under the body (ground, not foot centre) [m]
+    double roll = 0.0, pitch = 0.0;  ///< commanded attitude [rad] (before the low-pass and bound)
+  };
+
   /// What applyPlan() did with a plan.
   enum class PlanVerdict { kApplied, kWrongStep, kLate, kRejected };
 
@@ -94,9 +105,12 @@ class Controller {
 
   /// Enter / leave the safe damping stance (stale inputs, faults). Leaving restarts with a stand-up.
   void setDamping(bool on);
-  /// A plan for the swing of `step_id`: targets for `legs` (odom). Applied only for the current step, within
-  /// plan_deadline of its lift-off (controller time) and while its legs swing; the verdict is counted.
-  /// Planned targets stay fixed for the swing; Eq. 12 shifts the body by their mean offset.
+  /// A plan for the swing of `step_id`: footholds for `legs` on the terrain surface (odom; hexapod_msgs/
+  /// FootholdPlan: z from the elevation layer). Applied only for the current step, within plan_deadline of its
+  /// lift-off (controller time) and while its legs swing; the verdict is counted. The swing target is the foot
+  /// centre over the foothold: the highest terrain under the foot (the controller's heights) + the foot radius,
+  /// else the plan's z + the radius. Planned targets stay fixed for the swing; Eq. 12 shifts the body by their
+  /// mean offset.
   PlanVerdict applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds);
   void setFootholdRequestCallback(std::function<void(const FootholdRequestData&)> cb) { request_cb_ = std::move(cb); }
   /// Terrain heights for Eq. 3 from an elevation map stamped `stamp` [s] (controller time); unused once it is
@@ -108,6 +122,8 @@ class Controller {
   Mode mode() const { return mode_; }
   const std::vector<LegInfo>& legs() const { return legs_; }
   const BodyState& bodyTarget() const { return body_target_; }
+  /// The posture decision of the last tick.
+  const Posture& posture() const { return posture_; }
   const BodyState& bodyEstimate() const { return estimator_.estimate(); }
   const StateEstimator& estimator() const { return estimator_; }
   /// The torque-based contact estimate (used when SensorData carries no foot switches).
@@ -144,7 +160,12 @@ class Controller {
   void startStanding();
   void onLiftOff(const std::vector<int>& legs, double t);
   Eigen::Vector3d stancePlane() const;
+  Posture terrainPosture(double yaw) const;
   Eigen::Vector3d preplannedTarget(int leg, double t_sw_i) const;
+  /// The swing target (foot centre) of a planned foothold (terrain surface, odom).
+  Eigen::Vector3d plannedTarget(int leg, const Eigen::Vector3d& foothold) const;
+  /// Highest known terrain height within `radius` of (x, y) (centre and four points at the radius); NaN if none.
+  double footprintHeight(double x, double y, double radius) const;
   int groupOf(const std::vector<int>& legs) const;
 
   hexapod_description::RobotDescription robot_;
@@ -176,6 +197,7 @@ class Controller {
   std::vector<double> swing_start_time_;
   std::vector<Eigen::Vector3d> stand_start_, q_;
   BodyState body_target_;
+  Posture posture_;
   VelocityCommand cmd_;
   unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0, restarts_ = 0;
   unsigned plans_late_ = 0, plans_wrong_step_ = 0;

@@ -14,7 +14,8 @@ namespace hexapod_control {
 /// The cycle lasts T_sw + T_st. Leg i lifts off at cycle phase `lift_off_phase[i]` and swings for the
 /// fraction T_sw / (T_sw + T_st) of the cycle. Rule beyond the paper (on by default, see docs/control.md):
 /// the clock does not cross a lift-off event while a leg whose scheduled swing has ended has not yet
-/// touched down, waiting at most `max_touchdown_wait`.
+/// touched down, waiting at most `max_touchdown_wait`; past that, with `hold_after_wait`, it holds until the
+/// leg lands (safe hold) instead of lifting the next legs.
 class GaitScheduler {
  public:
   struct Config {
@@ -25,6 +26,10 @@ class GaitScheduler {
     std::vector<double> lift_off_phase;
     bool wait_for_touchdown = true;  ///< the touchdown-wait rule
     double max_touchdown_wait = 0.3;  ///< [s]
+    /// Safe hold: when max_touchdown_wait passes with a leg still in the air (its downward search found no
+    /// ground), the clock keeps holding instead of lifting the next legs, until that leg lands (counted in
+    /// holds()). false: the next legs lift after the wait regardless.
+    bool hold_after_wait = true;
     /// Throws hexapod_description::ParameterError naming the field, its value and the allowed range.
     void validate(int num_legs) const;
     /// The tripod phase table of RobotDescription::tripod_groups (robot.yaml): group A lifts off at 0,
@@ -55,6 +60,10 @@ class GaitScheduler {
   const std::vector<int>& swingEnds() const { return swing_ends_; }
   /// Seconds the clock has been held by the touchdown-wait rule at the current event.
   double waitTime() const { return wait_; }
+  /// In the safe hold: the wait limit passed and a leg is still in the air.
+  bool holding() const { return holding_; }
+  /// Number of safe holds so far.
+  unsigned holds() const { return holds_; }
   /// Number of lift-off events so far (a step = one lift-off event).
   unsigned stepCount() const { return steps_; }
   double clockPhase() const { return tau_; }
@@ -70,6 +79,7 @@ class GaitScheduler {
   Config config_;
   int n_;
   bool canFire(const std::vector<bool>& landed) const;
+  bool allLanded(const std::vector<bool>& landed) const;
 
   bool walking_ = false;
   bool running_ = false;
@@ -77,6 +87,8 @@ class GaitScheduler {
   double tau_ = 0.0;   ///< cycle phase [0, 1)
   double wait_ = 0.0;
   unsigned steps_ = 0;
+  bool holding_ = false;
+  unsigned holds_ = 0;
   std::vector<bool> swing_;
   std::vector<int> lift_offs_, swing_ends_;
 };

@@ -390,6 +390,9 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     d.add("cmd_vel deadman stops", deadman_stops_);
     d.add("elevation maps rejected", maps_rejected_);
     d.add("CBC QP failures", controller_->qpFailures());
+    d.add("touchdown safe holds", controller_->gait().holds());
+    d.add("holding (a leg found no ground)", controller_->gait().holding() ? "yes" : "no");
+    d.add("body posture", controller_->posture().tilted ? "follows stairs/slope" : "level");
     d.add("restarts", controller_->restarts());
   }
 

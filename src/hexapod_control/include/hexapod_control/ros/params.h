@@ -58,9 +58,14 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   }
   c.gait.wait_for_touchdown = rp::read(pnh, "gait/wait_for_touchdown", c.gait.wait_for_touchdown);
   c.gait.max_touchdown_wait = num("gait/max_touchdown_wait", c.gait.max_touchdown_wait, 0.0, 2.0);
+  c.gait.hold_after_wait = rp::read(pnh, "gait/hold_after_wait", c.gait.hold_after_wait);
   c.swing.step_height = num("swing/step_height", c.swing.step_height, 0.0, 0.4);
   c.swing.search_speed = num("swing/search_speed", c.swing.search_speed, 0.0, 5.0);
   c.swing.max_search_depth = num("swing/max_search_depth", c.swing.max_search_depth, 0.0, 1.0);
+  c.swing.terrain_aware = rp::read(pnh, "swing/terrain_aware", c.swing.terrain_aware);
+  c.swing.terrain_margin = num("swing/terrain_margin", c.swing.terrain_margin, 0.0, 0.2);
+  c.swing.terrain_max_lift = num("swing/terrain_max_lift", c.swing.terrain_max_lift, 0.02, 0.5);
+  c.swing.terrain_sample_step = num("swing/terrain_sample_step", c.swing.terrain_sample_step, 1e-4, 0.1);
   c.impedance.kp = vec3("swing/impedance_kp", c.impedance.kp);
   c.impedance.kd = vec3("swing/impedance_kd", c.impedance.kd);
   c.cbc.kp_pos = vec3("cbc/kp_pos", c.cbc.kp_pos);
@@ -83,6 +88,11 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.body.max_lead = num("body/max_lead", c.body.max_lead, 1e-3, 1.0);
   c.body.max_yaw_lead = num("body/max_yaw_lead", c.body.max_yaw_lead, 1e-3, 1.5);
   c.body.height_time_constant = num("body/height_time_constant", c.body.height_time_constant, 0.0, 10.0);
+  c.body.follow_terrain = rp::read(pnh, "body/follow_terrain", c.body.follow_terrain);
+  c.body.tilt_min_r2 = num("body/tilt_min_r2", c.body.tilt_min_r2, 0.0, 1.0);
+  c.body.tilt_min_slope = num("body/tilt_min_slope", c.body.tilt_min_slope, 0.0, 2.0);
+  c.body.max_tilt = num("body/max_tilt", c.body.max_tilt, 0.0, 0.6);
+  c.body.tilt_time_constant = num("body/tilt_time_constant", c.body.tilt_time_constant, 0.0, 10.0);
   c.joints.swing_kp = num("joints/swing_kp", c.joints.swing_kp, 0.0, 5000.0);
   c.joints.swing_kd = num("joints/swing_kd", c.joints.swing_kd, 0.0, 200.0);
   c.joints.stance_kp = num("joints/stance_kp", c.joints.stance_kp, 0.0, 5000.0);
