@@ -71,6 +71,10 @@ controller:
   stop_delay: 0.2           # [s]
   max_step: 0.2             # Eq. 3 step clamp [m]
   fit_stance_plane_tilt: false
+  foothold_guard: true      # perceptive: a swing target (plan or Eq. 3) whose footprint (foot radius + 1 cm) has an
+                            # unknown cell or a riser under it moves to the nearest known, flat point
+  foothold_max_step: 0.02   # [m] height spread allowed under the foot, [0, 0.5]
+  foothold_search_radius: 0.06  # [m] how far the guard looks (rings of 1 cm), [0, 0.3]
 contact:                    # touchdown from joint torques: vertical ground force f = -R J^-T tau, low-passed
   force_on: 20.0            # [N] above: contact (a standing foot carries ~57 N; a swinging leg's own
                             #     dynamics stay under 10 N)

@@ -35,6 +35,8 @@ void Controller::Config::validate() const {
   check("plan_deadline", plan_deadline, 0.0, 10.0, "s");
   check("touchdown_max_speed", touchdown_max_speed, 0.0, 10.0, "m/s");
   check("elevation_map_timeout", elevation_map_timeout, 1e-3, 3600.0, "s");
+  check("foothold_max_step", foothold_max_step, 0.0, 0.5, "m");
+  check("foothold_search_radius", foothold_search_radius, 0.0, 0.3, "m");
   check("stand_up_duration", stand_up_duration, 0.0, 20.0, "s");
   check("stop_delay", stop_delay, 0.0, 5.0, "s");
   // the ones in [0, 1]
@@ -65,6 +67,7 @@ Controller::Controller(const hexapod_description::RobotDescription& robot, const
   for (auto& l : legs_) l.trajectory = SwingTrajectory(config_.swing);
   contact_lost_time_.assign(n, 1e9);
   swing_start_time_.assign(n, 0.0);
+  lift_off_point_.assign(n, Eigen::Vector3d::Zero());
   stand_start_.assign(n, Eigen::Vector3d::Zero());
   q_.assign(n, Eigen::Vector3d::Zero());
   stance_.assign(n, true);
@@ -145,12 +148,55 @@ double Controller::footprintHeight(double x, double y, double radius) const {
   return top;
 }
 
+bool Controller::footprintSafe(int leg, const Eigen::Vector2d& xy, double& top) const {
+  const double rho = robot_.legs[leg].foot_radius + 0.01;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int k = 0; k < 9; ++k) {  // centre and eight points on the circle of radius rho
+    const double a = k * M_PI / 4.0, d = k == 8 ? 0.0 : rho;
+    const double h = heightAt(xy.x() + d * std::cos(a), xy.y() + d * std::sin(a));
+    if (!std::isfinite(h)) return false;
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+  }
+  top = hi;
+  return hi - lo <= config_.foothold_max_step;
+}
+
+bool Controller::safeFoothold(int leg, Eigen::Vector2d& xy, double& top) const {
+  if (footprintSafe(leg, xy, top)) return true;
+  const double step = 0.01;
+  for (double r = step; r <= config_.foothold_search_radius + 1e-9; r += step) {
+    const int n = std::max(8, static_cast<int>(std::ceil(2.0 * M_PI * r / step)));
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / n;
+      const Eigen::Vector2d q = xy + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (footprintSafe(leg, q, top)) {
+        xy = q;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 Eigen::Vector3d Controller::plannedTarget(int leg, const Eigen::Vector3d& foothold) const {
   // A plan's z is the terrain surface (the elevation layer, interpolated); the swing target is the foot centre:
   // the highest terrain under the foot sphere plus its radius (an interpolated height on a riser's edge lies
-  // between the two levels, inside the step).
+  // between the two levels, inside the step). The foothold guard moves it off unknown cells and risers.
   const double r = robot_.legs[leg].foot_radius;
   Eigen::Vector3d p = foothold;
+  if (config_.foothold_guard && (map_ || height_)) {
+    Eigen::Vector2d xy = p.head<2>();
+    double top = 0.0;
+    const bool was_safe = footprintSafe(leg, xy, top);
+    if (was_safe || safeFoothold(leg, xy, top)) {
+      if (!was_safe) ++footholds_moved_;
+      p.head<2>() = xy;
+      p.z() = top + r;
+      return p;
+    }
+    ++footholds_unsafe_;
+  }
   const double h = footprintHeight(p.x(), p.y(), r);
   if (std::isfinite(h)) p.z() = h + r;
   else if (std::isfinite(foothold.z())) p.z() = foothold.z() + r;
@@ -177,6 +223,10 @@ Controller::Posture Controller::terrainPosture(double yaw) const {
   }
   p.r2 = ss_tot > 1e-8 ? 1.0 - ss_res / ss_tot : 0.0;
   p.slope = std::hypot(plane[1], plane[2]);
+  // Level (rough ground): the body height over the mean of the support points and the swing targets, so that
+  // the legs reach footholds planned lower or higher than the stance feet.
+  p.active = true;
+  p.ground_z = mean - robot_.legs[0].foot_radius;
   if (p.r2 < config_.body.tilt_min_r2 || p.slope < config_.body.tilt_min_slope) return p;
   // Stairs or a slope: follow the plane (heading frame: along = pitch, across = roll).
   const BodyState& e = estimator_.estimate();
@@ -197,7 +247,13 @@ Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
                                                 config_.gait.swing_duration, t_sw_i);
   const HeightFunction h = map_ || height_ ? HeightFunction([this](double x, double y) { return heightAt(x, y); })
                                            : HeightFunction();
-  return FootholdPreplanner::withHeight(p, h, robot_.legs[leg].foot_radius, stancePlane());
+  Eigen::Vector3d target = FootholdPreplanner::withHeight(p, h, robot_.legs[leg].foot_radius, stancePlane());
+  if (config_.foothold_guard && h) {  // perceptive: off unknown cells and risers (the planner starts from here)
+    Eigen::Vector2d xy = target.head<2>();
+    double top = 0.0;
+    if (safeFoothold(leg, xy, top)) target = Eigen::Vector3d(xy.x(), xy.y(), top + robot_.legs[leg].foot_radius);
+  }
+  return target;
 }
 
 void Controller::startStandUp() {
@@ -247,6 +303,7 @@ void Controller::onLiftOff(const std::vector<int>& lifted, double t) {
     l.mode = LegMode::kSwing;
     l.planned_target = false;
     swing_start_time_[i] = t;
+    lift_off_point_[i] = l.foot;
     l.preplanned = preplannedTarget(i, 0.0);
     // Perceptive mode: the swing is planned over the terrain heights; blind: the Eq. 13 cycloid.
     if (config_.swing.terrain_aware && (map_ || height_))
@@ -437,6 +494,17 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
       l.preplanned = preplannedTarget(i, gait_.swingTime(i));
       l.trajectory.retarget(l.preplanned, t - swing_start_time_[i]);
     }
+    // Safe hold, a leg whose search reached its depth limit without ground: it swings back to where it lifted off
+    // (ground it stood on) and lands there on the first contact; the gait resumes once it stands.
+    const double searched = config_.gait.swing_duration +
+                            (config_.swing.search_speed > 0 ? config_.swing.max_search_depth / config_.swing.search_speed : 0.0);
+    if (gait_.holding() && l.mode == LegMode::kSearch && t - swing_start_time_[i] >= searched) {
+      l.trajectory.start(l.foot, lift_off_point_[i], config_.gait.swing_duration);
+      swing_start_time_[i] = t;
+      l.target = lift_off_point_[i];
+      l.planned_target = true;
+      ++retreats_;
+    }
     const bool late = l.mode == LegMode::kSearch ||
                       (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
     // From torques only, the foot must also have stopped (a switch needs no such check).
@@ -452,7 +520,7 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
   posture_ = terrainPosture(yawOf(R));
   // Safe hold (a leg found no ground within its search and the touchdown wait): the body stops too.
   const VelocityCommand body_cmd = gait_.holding() ? VelocityCommand() : cmd_;
-  body_target_ = posture_.tilted ? body_.update(dt, body_cmd, e.position, yawOf(R), posture_.ground_z, posture_.roll,
+  body_target_ = posture_.active ? body_.update(dt, body_cmd, e.position, yawOf(R), posture_.ground_z, posture_.roll,
                                                 posture_.pitch)
                                  : body_.update(dt, body_cmd, e.position, yawOf(R), plane[0] - robot_.legs[0].foot_radius);
 

@@ -236,6 +236,66 @@ TEST(Controller, FootSwitchesDecideContactWhenPresent) {
   EXPECT_TRUE(c.legs()[1].contact);
 }
 
+TEST(Controller, FootholdGuardMovesTargetsOffUnknownCellsAndRisers) {
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  cfg.body.max_lead = 0.5;
+  Standing r(cfg);
+  auto& [c, s, t, reqs] = r;
+  double edge = 1e9, unknown_below = -1e9;  // a 0.12 m step beyond x = edge; unknown cells for y < unknown_below
+  c.setHeightFunction([&](double x, double y) {
+    if (y < unknown_below) return std::numeric_limits<double>::quiet_NaN();
+    return x >= edge ? 0.12 : 0.0;
+  });
+  r.startWalking(0.2);
+  ASSERT_EQ(reqs.size(), 1u);
+  const auto& legs = reqs[0].legs;
+  const double radius = hexapod_control::test::robot().legs[0].foot_radius;
+  std::vector<Eigen::Vector3d> plan = reqs[0].preplanned;
+  edge = plan[0].x();                        // leg 0 planned right on the riser's edge
+  unknown_below = plan[1].y() + 0.02;        // leg 1 planned 2 cm inside unknown cells
+  ASSERT_EQ(c.applyPlan(reqs[0].step_id, legs, plan), Controller::PlanVerdict::kApplied);
+  // an independent check of each target's footprint with the height function
+  auto spread = [&](const Eigen::Vector3d& p, double rho) {
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 64; ++k)
+      for (double d : {0.0, 0.5 * rho, rho}) {
+        const double h = (p.y() + d * std::sin(k * M_PI / 32) < unknown_below)
+                             ? std::numeric_limits<double>::quiet_NaN()
+                             : (p.x() + d * std::cos(k * M_PI / 32) >= edge ? 0.12 : 0.0);
+        if (!std::isfinite(h)) return 1e9;
+        lo = std::min(lo, h);
+        hi = std::max(hi, h);
+      }
+    return hi - lo;
+  };
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d& p = c.legs()[legs[k]].target;
+    EXPECT_LE(spread(p, radius), 0.0) << "leg " << legs[k] << " still on a riser or an unknown cell";
+    EXPECT_LE((p - plan[k]).head<2>().norm(), cfg.foothold_search_radius + 1e-9);
+  }
+  EXPECT_EQ(c.footholdsMoved(), 2u);
+  EXPECT_EQ(c.footholdsUnsafe(), 0u);
+  // with the guard off, the plan's point stays (on the edge: the sphere rests on the step's nose)
+  Controller::Config off = cfg;
+  off.foothold_guard = false;
+  Standing r2(off);
+  r2.c.setHeightFunction([&](double x, double y) {
+    if (y < unknown_below) return std::numeric_limits<double>::quiet_NaN();
+    return x >= edge ? 0.12 : 0.0;
+  });
+  edge = 1e9;
+  unknown_below = -1e9;
+  r2.startWalking(0.2);
+  ASSERT_EQ(r2.reqs.size(), 1u);
+  std::vector<Eigen::Vector3d> plan2 = r2.reqs[0].preplanned;
+  edge = plan2[0].x();
+  ASSERT_EQ(r2.c.applyPlan(r2.reqs[0].step_id, r2.reqs[0].legs, plan2), Controller::PlanVerdict::kApplied);
+  EXPECT_NEAR(r2.c.legs()[r2.reqs[0].legs[0]].target.x(), edge, 1e-12);
+  EXPECT_NEAR(r2.c.legs()[r2.reqs[0].legs[0]].target.z(), 0.12 + radius, 1e-12);
+  EXPECT_EQ(r2.c.footholdsMoved(), 0u);
+}
+
 TEST(Controller, PlannedFootholdBecomesTheFootCentreOverTheHighestTerrainUnderTheFoot) {
   // A plan's z is the terrain surface (planner: the elevation layer, interpolated); the swing target is the
   // foot centre: the highest terrain under the foot sphere + its radius, from the controller's heights.
@@ -262,9 +322,17 @@ TEST(Controller, PlannedFootholdBecomesTheFootCentreOverTheHighestTerrainUnderTh
   plan[2] = Eigen::Vector3d(plan[2].x(), -0.6, 0.03);
   ASSERT_EQ(c.applyPlan(reqs[0].step_id, legs, plan), Controller::PlanVerdict::kApplied);
   EXPECT_NEAR(c.legs()[legs[0]].target.z(), 0.10 + radius, 1e-12);
-  EXPECT_NEAR(c.legs()[legs[1]].target.z(), 0.10 + radius, 1e-12);
-  EXPECT_NEAR(c.legs()[legs[1]].target.x(), edge - 0.01, 1e-12);  // x, y stay the plan's
+  EXPECT_NEAR(c.legs()[legs[0]].target.x(), plan[0].x(), 1e-12);  // a flat, known footprint stays the plan's
+  // the foothold guard moved leg 1 off the riser: to the nearest point whose footprint (radius + 1 cm) is flat
+  const Eigen::Vector3d moved = c.legs()[legs[1]].target;
+  EXPECT_GE(std::abs(moved.x() - edge), radius + 0.01 - 1e-9);
+  EXPECT_LE((moved.head<2>() - plan[1].head<2>()).norm(), radius + 0.01 + 0.011);  // the nearest ring
+  EXPECT_NEAR(moved.z(), (moved.x() >= edge ? 0.10 : 0.0) + radius, 1e-12);
+  // leg 2: no known cell within the search radius: kept, at the plan's z + radius
   EXPECT_NEAR(c.legs()[legs[2]].target.z(), 0.03 + radius, 1e-12);
+  EXPECT_NEAR(c.legs()[legs[2]].target.y(), -0.6, 1e-12);
+  EXPECT_EQ(c.footholdsMoved(), 1u);
+  EXPECT_EQ(c.footholdsUnsafe(), 1u);
   // the swing ends there
   EXPECT_LT((c.legs()[legs[0]].trajectory.target() - c.legs()[legs[0]].target).norm(), 1e-12);
   EXPECT_TRUE(c.legs()[legs[0]].trajectory.terrainPlan().active);  // perceptive: the terrain-aware swing

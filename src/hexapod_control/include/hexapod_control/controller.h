@@ -63,6 +63,12 @@ class Controller {
     bool fit_stance_plane_tilt = false; ///< Eq. 3 heights: tilted LSQ plane (true) or level mean (false)
     double plan_deadline = 0.15;        ///< [s] after the lift-off: later plans are ignored (blind step)
     double elevation_map_timeout = 1.0; ///< [s] an elevation map older than this gives no heights
+    /// Foothold guard (perceptive mode): a swing target whose footprint (the foot radius + 1 cm around it) has
+    /// an unknown cell or a height spread above foothold_max_step (the side or nose of a riser) moves to the
+    /// nearest point within foothold_search_radius whose footprint is known and flat.
+    bool foothold_guard = true;
+    double foothold_max_step = 0.02;     ///< [m] height spread allowed under the foot
+    double foothold_search_radius = 0.06;  ///< [m]
     void validate() const;
   };
 
@@ -84,8 +90,9 @@ class Controller {
 
   /// The body posture over the terrain (perceptive mode, body.follow_terrain): the LSQ plane through the six
   /// legs' support points / swing targets; `tilted` when it is stairs or a slope (r2 >= body.tilt_min_r2 and
-  /// slope >= body.tilt_min_slope), else the body stays level at the mean stance height.
+  /// slope >= body.tilt_min_slope), else the body stays level over the mean height of those six points.
   struct Posture {
+    bool active = false;    ///< perceptive posture (else the paper's level body over the stance feet)
     bool tilted = false;
     double r2 = 0.0;        ///< coefficient of determination of the plane fit [-]
     double slope = 0.0;     ///< |gradient| of the plane [-]
@@ -138,6 +145,11 @@ class Controller {
   unsigned blindSteps() const { return blind_steps_; }
   /// Number of restarts after a teleport (new epoch) or a time jump.
   unsigned restarts() const { return restarts_; }
+  /// Legs that found no ground within their search during a safe hold and swung back to their lift-off point.
+  unsigned retreats() const { return retreats_; }
+  /// Swing targets the foothold guard moved off an unknown cell or a riser / found no safe point for.
+  unsigned footholdsMoved() const { return footholds_moved_; }
+  unsigned footholdsUnsafe() const { return footholds_unsafe_; }
   unsigned plansLate() const { return plans_late_; }
   unsigned plansWrongStep() const { return plans_wrong_step_; }
   /// Updates whose velocity command was clamped (or zeroed as non-finite).
@@ -166,6 +178,11 @@ class Controller {
   Eigen::Vector3d plannedTarget(int leg, const Eigen::Vector3d& foothold) const;
   /// Highest known terrain height within `radius` of (x, y) (centre and four points at the radius); NaN if none.
   double footprintHeight(double x, double y, double radius) const;
+  /// The foothold guard: the nearest (x, y) within foothold_search_radius whose footprint is known and flat
+  /// (itself if it is), on rings of 1 cm; `top` = the highest height under the foot there. False if none.
+  bool safeFoothold(int leg, Eigen::Vector2d& xy, double& top) const;
+  /// Footprint of the foot at xy: known everywhere and flat; `top` = its highest height.
+  bool footprintSafe(int leg, const Eigen::Vector2d& xy, double& top) const;
   int groupOf(const std::vector<int>& legs) const;
 
   hexapod_description::RobotDescription robot_;
@@ -195,12 +212,15 @@ class Controller {
   std::vector<LegInfo> legs_;
   std::vector<double> contact_lost_time_;
   std::vector<double> swing_start_time_;
+  std::vector<Eigen::Vector3d> lift_off_point_;  ///< foot at its last lift-off (world): where a retreat goes
   std::vector<Eigen::Vector3d> stand_start_, q_;
   BodyState body_target_;
   Posture posture_;
   VelocityCommand cmd_;
   unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0, restarts_ = 0;
   unsigned plans_late_ = 0, plans_wrong_step_ = 0;
+  unsigned retreats_ = 0;
+  mutable unsigned footholds_moved_ = 0, footholds_unsafe_ = 0;
   uint64_t commands_clamped_ = 0;
   int swing_group_ = -1;
   std::vector<int> swing_legs_;

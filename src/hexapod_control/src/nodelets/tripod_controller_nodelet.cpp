@@ -390,7 +390,10 @@ class TripodControllerNodelet : public nodelet::Nodelet {
     d.add("cmd_vel deadman stops", deadman_stops_);
     d.add("elevation maps rejected", maps_rejected_);
     d.add("CBC QP failures", controller_->qpFailures());
+    d.add("planned footholds moved off unknown cells / risers", controller_->footholdsMoved());
+    d.add("planned footholds without a safe point nearby", controller_->footholdsUnsafe());
     d.add("touchdown safe holds", controller_->gait().holds());
+    d.add("retreats to the lift-off point (no ground found)", controller_->retreats());
     d.add("holding (a leg found no ground)", controller_->gait().holding() ? "yes" : "no");
     d.add("body posture", controller_->posture().tilted ? "follows stairs/slope" : "level");
     d.add("restarts", controller_->restarts());

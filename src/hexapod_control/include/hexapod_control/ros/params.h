@@ -130,6 +130,9 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.stop_delay = num("controller/stop_delay", c.stop_delay, 0.0, 5.0);
   c.preplanner.max_step = num("controller/max_step", c.preplanner.max_step, 1e-3, 1.0);
   c.fit_stance_plane_tilt = rp::read(pnh, "controller/fit_stance_plane_tilt", c.fit_stance_plane_tilt);
+  c.foothold_guard = rp::read(pnh, "controller/foothold_guard", c.foothold_guard);
+  c.foothold_max_step = num("controller/foothold_max_step", c.foothold_max_step, 0.0, 0.5);
+  c.foothold_search_radius = num("controller/foothold_search_radius", c.foothold_search_radius, 0.0, 0.3);
   c.plan_deadline = num("node/plan_deadline", c.plan_deadline, 0.0, 10.0);
   c.elevation_map_timeout = num("node/elevation_map_timeout", c.elevation_map_timeout, 1e-3, 3600.0);
   p.input = rp::readChoice(pnh, "node/input", p.input, {"low_state", "sensor_topics"});
