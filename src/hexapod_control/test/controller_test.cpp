@@ -405,3 +405,50 @@ TEST(Controller, BodyFollowsStairsAndSlopesButStaysLevelOnRoughGround) {
     EXPECT_FALSE(c->posture().tilted) << c->posture().r2;
   }
 }
+
+TEST(Controller, LegWithoutGroundHoldsTheGaitAndRetreatsToItsLiftOffPoint) {
+  // Lower ground than planned, beyond the search: one leg of the first tripod never touches down (its foot switch
+  // stays open). The next tripod must not lift (safe hold), the body reference stops, the leg swings back to its
+  // lift-off point once its search has reached the depth limit, and everything resumes when it lands.
+  Controller::Config cfg;
+  cfg.stand_up_duration = 0.0;
+  cfg.body.max_lead = 0.5;
+  Standing r(cfg);
+  auto& [c, s, t, reqs] = r;
+  const VelocityCommand v = r.startWalking(0.1);
+  ASSERT_EQ(reqs.size(), 1u);
+  const int lost = reqs[0].legs[0];
+  const Eigen::Vector3d lift_off = c.legs()[lost].foot;
+  s.foot_switch[lost] = 0;
+  const int other = hexapod_control::test::robot().tripod_groups[1][0];
+  // the swing (0.3 s) and the search to its depth (0.3 m at 1.5 m/s: 0.2 s): the leg searches, no hold yet
+  const double searched = cfg.gait.swing_duration + cfg.swing.max_search_depth / cfg.swing.search_speed;
+  feed(c, s, t, searched + 0.01, v);
+  EXPECT_EQ(c.legs()[lost].mode, Controller::LegMode::kSearch);
+  EXPECT_FALSE(c.gait().holding());
+  EXPECT_EQ(c.retreats(), 0u);
+  EXPECT_EQ(c.legs()[other].mode, Controller::LegMode::kStance);
+  // the wait (0.3 s after the swing's end) passes: safe hold, and the leg swings back to its lift-off point
+  feed(c, s, t, cfg.gait.swing_duration + cfg.gait.max_touchdown_wait - searched, v);
+  EXPECT_TRUE(c.gait().holding());
+  EXPECT_EQ(c.gait().holds(), 1u);
+  EXPECT_EQ(c.retreats(), 1u);
+  EXPECT_LT((c.legs()[lost].target - lift_off).norm(), 1e-9);
+  EXPECT_LT((c.legs()[lost].trajectory.target() - lift_off).norm(), 1e-9);
+  EXPECT_EQ(c.legs()[other].mode, Controller::LegMode::kStance);
+  EXPECT_EQ(reqs.size(), 1u);
+  // held for a second (the leg keeps retrying there): still one step, the body reference at rest
+  feed(c, s, t, 1.0, v);
+  EXPECT_EQ(reqs.size(), 1u);
+  EXPECT_TRUE(c.gait().holding());
+  EXPECT_GE(c.retreats(), 1u);
+  EXPECT_LT(c.bodyTarget().velocity.head<2>().norm(), 1e-6);
+  EXPECT_LT((c.legs()[lost].trajectory.target() - lift_off).norm(), 1e-9);
+  // ground found: the leg stands, the hold ends, the next tripod lifts
+  s.foot_switch[lost] = 1;
+  feed(c, s, t, 0.01, v);
+  EXPECT_EQ(c.legs()[lost].mode, Controller::LegMode::kStance);
+  EXPECT_FALSE(c.gait().holding());
+  EXPECT_EQ(reqs.size(), 2u);
+  EXPECT_EQ(c.legs()[other].mode, Controller::LegMode::kSwing);
+}
