@@ -490,7 +490,11 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     LegInfo& l = legs_[i];
     l.scheduled_swing = gait_.isSwing(i);
     l.swing_phase = gait_.swingPhase(i);
-    if (l.mode == LegMode::kSwing && !l.planned_target) {
+    // Eq. 3 is re-run every tick until a plan arrives; a terrain-aware swing freezes its target once its apex is
+    // fixed (a later jump over a riser would arrive below the new step's nose).
+    const bool frozen = l.trajectory.terrainPlan().active &&
+                        t - swing_start_time_[i] >= SwingTrajectory::replan_until * config_.gait.swing_duration;
+    if (l.mode == LegMode::kSwing && !l.planned_target && !frozen) {
       l.preplanned = preplannedTarget(i, gait_.swingTime(i));
       l.trajectory.retarget(l.preplanned, t - swing_start_time_[i]);
     }
