@@ -46,8 +46,9 @@ body:
   follow_terrain: true      # perceptive mode: height, pitch and roll follow the LSQ plane through the support
                             # points and swing targets when it is stairs or a slope (both tests below); on
                             # rough ground the body stays level at the mean stance height
-  tilt_min_r2: 0.85         # [-] the plane explains at least this of the targets' height variance, [0, 1]
-  tilt_min_slope: 0.08      # [-] and is at least this steep (4.6 deg), [0, 2]
+  tilt_min_r2: 0.85         # [-] the plane explains at least this of the targets' height variance, [0, 1] ...
+  tilt_min_spread: 0.15     # [m] ... or the six heights spread over at least this (more than a strip: 0.12), [0, 1]
+  tilt_min_slope: 0.08      # [-] and the plane is at least this steep (4.6 deg), [0, 2]
   max_tilt: 0.35            # [rad] bound of the commanded roll and pitch, [0, 0.6]
   tilt_time_constant: 0.3   # [s] low-pass of the commanded roll and pitch, [0, 10]
 joints:

@@ -24,6 +24,7 @@ void BodyTrajectory::Config::validate() const {
   requireRange("body.height_time_constant", height_time_constant, 0.0, 10.0, "s");
   requireRange("body.tilt_min_r2", tilt_min_r2, 0.0, 1.0, "");
   requireRange("body.tilt_min_slope", tilt_min_slope, 0.0, 2.0, "");
+  requireRange("body.tilt_min_spread", tilt_min_spread, 0.0, 1.0, "m");
   requireRange("body.max_tilt", max_tilt, 0.0, 0.6, "rad");
   requireRange("body.tilt_time_constant", tilt_time_constant, 0.0, 10.0, "s");
 }

@@ -227,7 +227,16 @@ Controller::Posture Controller::terrainPosture(double yaw) const {
   // the legs reach footholds planned lower or higher than the stance feet.
   p.active = true;
   p.ground_z = mean - robot_.legs[0].foot_radius;
-  if (p.r2 < config_.body.tilt_min_r2 || p.slope < config_.body.tilt_min_slope) return p;
+  double lo = pts[0].z(), hi = pts[0].z();
+  for (const auto& q : pts) {
+    lo = std::min(lo, q.z());
+    hi = std::max(hi, q.z());
+  }
+  p.spread = hi - lo;
+  // Stairs or a slope: a plane that explains the heights, or heights spread over more than one tall step (legs
+  // a level body could not reach); either steeper than tilt_min_slope.
+  const bool planar = p.r2 >= config_.body.tilt_min_r2 || p.spread >= config_.body.tilt_min_spread;
+  if (!planar || p.slope < config_.body.tilt_min_slope) return p;
   // Stairs or a slope: follow the plane (heading frame: along = pitch, across = roll).
   const BodyState& e = estimator_.estimate();
   const double along = plane[1] * std::cos(yaw) + plane[2] * std::sin(yaw);
@@ -490,11 +499,7 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     LegInfo& l = legs_[i];
     l.scheduled_swing = gait_.isSwing(i);
     l.swing_phase = gait_.swingPhase(i);
-    // Eq. 3 is re-run every tick until a plan arrives; a terrain-aware swing freezes its target once its apex is
-    // fixed (a later jump over a riser would arrive below the new step's nose).
-    const bool frozen = l.trajectory.terrainPlan().active &&
-                        t - swing_start_time_[i] >= SwingTrajectory::replan_until * config_.gait.swing_duration;
-    if (l.mode == LegMode::kSwing && !l.planned_target && !frozen) {
+    if (l.mode == LegMode::kSwing && !l.planned_target) {
       l.preplanned = preplannedTarget(i, gait_.swingTime(i));
       l.trajectory.retarget(l.preplanned, t - swing_start_time_[i]);
     }

@@ -403,6 +403,14 @@ TEST(Controller, BodyFollowsStairsAndSlopesButStaysLevelOnRoughGround) {
       if (Controller(robot, cfg).nominalFoot(i).x() > 0.1) front[i] = 0.12;
     const auto c = run(front, true);
     EXPECT_FALSE(c->posture().tilted) << c->posture().r2;
+    // the same pair two 0.10 m steps up (a staircase seen by two levels only): beyond a strip's height, tilted
+    for (double& z : front)
+      if (z > 0) z = 0.20;
+    const auto d = run(front, true);
+    EXPECT_LT(d->posture().r2, cfg.body.tilt_min_r2);
+    EXPECT_TRUE(d->posture().tilted);
+    EXPECT_LT(d->posture().pitch, -0.2);  // nose up
+    EXPECT_GE(pitchOf(d->bodyTarget().rotation), -cfg.body.max_tilt - 1e-6);  // bounded
   }
 }
 

@@ -21,11 +21,13 @@ class BodyTrajectory {
     double max_yaw_lead = 0.2;       ///< [rad]
     double height_time_constant = 0.3;  ///< low-pass of the ground height under the body [s]
     /// Perceptive mode: height and attitude follow the plane through the support points and the swing targets
-    /// when it is a staircase or a slope (fitted plane explains >= tilt_min_r2 of the height variance and is
-    /// steeper than tilt_min_slope); on rough ground the body stays level at the mean height.
+    /// when it is a staircase or a slope (the fitted plane explains >= tilt_min_r2 of the height variance or the
+    /// heights spread over >= tilt_min_spread, and it is steeper than tilt_min_slope); on rough ground the body
+    /// stays level at the mean height.
     bool follow_terrain = true;
     double tilt_min_r2 = 0.85;          ///< [-] coefficient of determination of the plane fit
     double tilt_min_slope = 0.08;       ///< [-] |gradient| of the plane (4.6 deg)
+    double tilt_min_spread = 0.15;      ///< [m] or the heights spread over more than this (taller than a strip)
     double max_tilt = 0.35;             ///< [rad] bound of the commanded roll and pitch
     double tilt_time_constant = 0.3;    ///< [s] low-pass of the commanded roll and pitch
     void validate() const;

@@ -89,13 +89,15 @@ class Controller {
   };
 
   /// The body posture over the terrain (perceptive mode, body.follow_terrain): the LSQ plane through the six
-  /// legs' support points / swing targets; `tilted` when it is stairs or a slope (r2 >= body.tilt_min_r2 and
-  /// slope >= body.tilt_min_slope), else the body stays level over the mean height of those six points.
+  /// legs' support points / swing targets; `tilted` when it is stairs or a slope (r2 >= body.tilt_min_r2 or
+  /// spread >= body.tilt_min_spread, and slope >= body.tilt_min_slope), else the body stays level over the mean
+  /// height of those six points.
   struct Posture {
     bool active = false;    ///< perceptive posture (else the paper's level body over the stance feet)
     bool tilted = false;
     double r2 = 0.0;        ///< coefficient of determination of the plane fit [-]
     double slope = 0.0;     ///< |gradient| of the plane [-]
+    double spread = 0.0;    ///< highest minus lowest of the six points [m]
     double ground_z = 0.0;  ///< the plane under the body (ground, not foot centre) [m]
     double roll = 0.0, pitch = 0.0;  ///< commanded attitude [rad] (before the low-pass and bound)
   };

@@ -91,6 +91,7 @@ inline NodeParams loadNodeParams(const ros::NodeHandle& pnh, int num_legs) {
   c.body.follow_terrain = rp::read(pnh, "body/follow_terrain", c.body.follow_terrain);
   c.body.tilt_min_r2 = num("body/tilt_min_r2", c.body.tilt_min_r2, 0.0, 1.0);
   c.body.tilt_min_slope = num("body/tilt_min_slope", c.body.tilt_min_slope, 0.0, 2.0);
+  c.body.tilt_min_spread = num("body/tilt_min_spread", c.body.tilt_min_spread, 0.0, 1.0);
   c.body.max_tilt = num("body/max_tilt", c.body.max_tilt, 0.0, 0.6);
   c.body.tilt_time_constant = num("body/tilt_time_constant", c.body.tilt_time_constant, 0.0, 10.0);
   c.joints.swing_kp = num("joints/swing_kp", c.joints.swing_kp, 0.0, 5000.0);
