@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -34,6 +35,8 @@ void Controller::Config::validate() const {
   check("plan_deadline", plan_deadline, 0.0, 10.0, "s");
   check("touchdown_max_speed", touchdown_max_speed, 0.0, 10.0, "m/s");
   check("elevation_map_timeout", elevation_map_timeout, 1e-3, 3600.0, "s");
+  check("foothold_max_step", foothold_max_step, 0.0, 0.5, "m");
+  check("foothold_search_radius", foothold_search_radius, 0.0, 0.3, "m");
   check("stand_up_duration", stand_up_duration, 0.0, 20.0, "s");
   check("stop_delay", stop_delay, 0.0, 5.0, "s");
   // the ones in [0, 1]
@@ -64,6 +67,7 @@ Controller::Controller(const hexapod_description::RobotDescription& robot, const
   for (auto& l : legs_) l.trajectory = SwingTrajectory(config_.swing);
   contact_lost_time_.assign(n, 1e9);
   swing_start_time_.assign(n, 0.0);
+  lift_off_point_.assign(n, Eigen::Vector3d::Zero());
   stand_start_.assign(n, Eigen::Vector3d::Zero());
   q_.assign(n, Eigen::Vector3d::Zero());
   stance_.assign(n, true);
@@ -134,6 +138,116 @@ Eigen::Vector3d Controller::stancePlane() const {
   return Eigen::Vector3d(z / static_cast<double>(pts.size()), 0.0, 0.0);
 }
 
+double Controller::footprintHeight(double x, double y, double radius) const {
+  double top = std::numeric_limits<double>::quiet_NaN();
+  const double offsets[5][2] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (const auto& o : offsets) {
+    const double h = heightAt(x + radius * o[0], y + radius * o[1]);
+    if (std::isfinite(h)) top = std::isfinite(top) ? std::max(top, h) : h;
+  }
+  return top;
+}
+
+bool Controller::footprintSafe(int leg, const Eigen::Vector2d& xy, double& top) const {
+  const double rho = robot_.legs[leg].foot_radius + 0.01;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int k = 0; k < 9; ++k) {  // centre and eight points on the circle of radius rho
+    const double a = k * M_PI / 4.0, d = k == 8 ? 0.0 : rho;
+    const double h = heightAt(xy.x() + d * std::cos(a), xy.y() + d * std::sin(a));
+    if (!std::isfinite(h)) return false;
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+  }
+  top = hi;
+  return hi - lo <= config_.foothold_max_step;
+}
+
+bool Controller::safeFoothold(int leg, Eigen::Vector2d& xy, double& top) const {
+  if (footprintSafe(leg, xy, top)) return true;
+  const double step = 0.01;
+  for (double r = step; r <= config_.foothold_search_radius + 1e-9; r += step) {
+    const int n = std::max(8, static_cast<int>(std::ceil(2.0 * M_PI * r / step)));
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / n;
+      const Eigen::Vector2d q = xy + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (footprintSafe(leg, q, top)) {
+        xy = q;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+Eigen::Vector3d Controller::plannedTarget(int leg, const Eigen::Vector3d& foothold) const {
+  // A plan's z is the terrain surface (the elevation layer, interpolated); the swing target is the foot centre:
+  // the highest terrain under the foot sphere plus its radius (an interpolated height on a riser's edge lies
+  // between the two levels, inside the step). The foothold guard moves it off unknown cells and risers.
+  const double r = robot_.legs[leg].foot_radius;
+  Eigen::Vector3d p = foothold;
+  if (config_.foothold_guard && (map_ || height_)) {
+    Eigen::Vector2d xy = p.head<2>();
+    double top = 0.0;
+    const bool was_safe = footprintSafe(leg, xy, top);
+    if (was_safe || safeFoothold(leg, xy, top)) {
+      if (!was_safe) ++footholds_moved_;
+      p.head<2>() = xy;
+      p.z() = top + r;
+      return p;
+    }
+    ++footholds_unsafe_;
+  }
+  const double h = footprintHeight(p.x(), p.y(), r);
+  if (std::isfinite(h)) p.z() = h + r;
+  else if (std::isfinite(foothold.z())) p.z() = foothold.z() + r;
+  else p.z() = legs_[leg].preplanned.z();
+  return p;
+}
+
+Controller::Posture Controller::terrainPosture(double yaw) const {
+  Posture p;
+  if (!config_.body.follow_terrain || !(map_ || height_)) return p;
+  // The plane through the support points of the stance legs and the targets of the swinging ones.
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(legs_.size());
+  for (const auto& l : legs_) pts.push_back(l.target);
+  const Eigen::Vector3d plane = FootholdPreplanner::fitPlane(pts);
+  double mean = 0.0;
+  for (const auto& q : pts) mean += q.z();
+  mean /= static_cast<double>(pts.size());
+  double ss_tot = 0.0, ss_res = 0.0;
+  for (const auto& q : pts) {
+    ss_tot += (q.z() - mean) * (q.z() - mean);
+    const double r = q.z() - (plane[0] + plane[1] * q.x() + plane[2] * q.y());
+    ss_res += r * r;
+  }
+  p.r2 = ss_tot > 1e-8 ? 1.0 - ss_res / ss_tot : 0.0;
+  p.slope = std::hypot(plane[1], plane[2]);
+  // Level (rough ground): the body height over the mean of the support points and the swing targets, so that
+  // the legs reach footholds planned lower or higher than the stance feet.
+  p.active = true;
+  p.ground_z = mean - robot_.legs[0].foot_radius;
+  double lo = pts[0].z(), hi = pts[0].z();
+  for (const auto& q : pts) {
+    lo = std::min(lo, q.z());
+    hi = std::max(hi, q.z());
+  }
+  p.spread = hi - lo;
+  // Stairs or a slope: a plane that explains the heights, or heights spread over more than one tall step (legs
+  // a level body could not reach); either steeper than tilt_min_slope.
+  const bool planar = p.r2 >= config_.body.tilt_min_r2 || p.spread >= config_.body.tilt_min_spread;
+  if (!planar || p.slope < config_.body.tilt_min_slope) return p;
+  // Stairs or a slope: follow the plane (heading frame: along = pitch, across = roll).
+  const BodyState& e = estimator_.estimate();
+  const double along = plane[1] * std::cos(yaw) + plane[2] * std::sin(yaw);
+  const double across = -plane[1] * std::sin(yaw) + plane[2] * std::cos(yaw);
+  p.tilted = true;
+  p.pitch = -std::atan(along);
+  p.roll = std::atan(across);
+  p.ground_z = plane[0] + plane[1] * e.position.x() + plane[2] * e.position.y() - robot_.legs[0].foot_radius;
+  return p;
+}
+
 Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
   const BodyState& e = estimator_.estimate();
   const Eigen::Vector3d p = preplanner_.preplan(e.position, e.rotation, nominalFoot(leg), e.velocity,
@@ -142,7 +256,13 @@ Eigen::Vector3d Controller::preplannedTarget(int leg, double t_sw_i) const {
                                                 config_.gait.swing_duration, t_sw_i);
   const HeightFunction h = map_ || height_ ? HeightFunction([this](double x, double y) { return heightAt(x, y); })
                                            : HeightFunction();
-  return FootholdPreplanner::withHeight(p, h, robot_.legs[leg].foot_radius, stancePlane());
+  Eigen::Vector3d target = FootholdPreplanner::withHeight(p, h, robot_.legs[leg].foot_radius, stancePlane());
+  if (config_.foothold_guard && h) {  // perceptive: off unknown cells and risers (the planner starts from here)
+    Eigen::Vector2d xy = target.head<2>();
+    double top = 0.0;
+    if (safeFoothold(leg, xy, top)) target = Eigen::Vector3d(xy.x(), xy.y(), top + robot_.legs[leg].foot_radius);
+  }
+  return target;
 }
 
 void Controller::startStandUp() {
@@ -192,7 +312,13 @@ void Controller::onLiftOff(const std::vector<int>& lifted, double t) {
     l.mode = LegMode::kSwing;
     l.planned_target = false;
     swing_start_time_[i] = t;
+    lift_off_point_[i] = l.foot;
     l.preplanned = preplannedTarget(i, 0.0);
+    // Perceptive mode: the swing is planned over the terrain heights; blind: the Eq. 13 cycloid.
+    if (config_.swing.terrain_aware && (map_ || height_))
+      l.trajectory.setTerrain([this](double x, double y) { return heightAt(x, y); }, robot_.legs[i].foot_radius);
+    else
+      l.trajectory.setTerrain(HeightFunction(), robot_.legs[i].foot_radius);
     l.trajectory.start(l.foot, l.preplanned, config_.gait.swing_duration);
     req.legs.push_back(i);
     req.preplanned.push_back(l.preplanned);
@@ -216,10 +342,11 @@ Controller::PlanVerdict Controller::applyPlan(unsigned step_id, const std::vecto
   for (size_t k = 0; k < legs.size(); ++k) {
     const int i = legs[k];
     if (i < 0 || i >= robot_.numLegs() || legs_[i].mode != LegMode::kSwing || !footholds[k].allFinite()) continue;
+    const Eigen::Vector3d target = plannedTarget(i, footholds[k]);
     legs_[i].planned_target = true;
-    legs_[i].trajectory.retarget(footholds[k]);
-    legs_[i].target = footholds[k];
-    opt.push_back(footholds[k]);
+    legs_[i].trajectory.retarget(target, t_prev_ - swing_start_time_[i]);
+    legs_[i].target = target;
+    opt.push_back(target);
     pre.push_back(legs_[i].preplanned);
     remaining = std::max(remaining, config_.gait.swing_duration * (1.0 - gait_.swingPhase(i)));
   }
@@ -374,7 +501,18 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     l.swing_phase = gait_.swingPhase(i);
     if (l.mode == LegMode::kSwing && !l.planned_target) {
       l.preplanned = preplannedTarget(i, gait_.swingTime(i));
-      l.trajectory.retarget(l.preplanned);
+      l.trajectory.retarget(l.preplanned, t - swing_start_time_[i]);
+    }
+    // Safe hold, a leg whose search reached its depth limit without ground: it swings back to where it lifted off
+    // (ground it stood on) and lands there on the first contact; the gait resumes once it stands.
+    const double searched = config_.gait.swing_duration +
+                            (config_.swing.search_speed > 0 ? config_.swing.max_search_depth / config_.swing.search_speed : 0.0);
+    if (gait_.holding() && l.mode == LegMode::kSearch && t - swing_start_time_[i] >= searched) {
+      l.trajectory.start(l.foot, lift_off_point_[i], config_.gait.swing_duration);
+      swing_start_time_[i] = t;
+      l.target = lift_off_point_[i];
+      l.planned_target = true;
+      ++retreats_;
     }
     const bool late = l.mode == LegMode::kSearch ||
                       (l.mode == LegMode::kSwing && l.swing_phase >= config_.early_touchdown_phase);
@@ -386,9 +524,14 @@ JointCommandData Controller::update(const SensorData& m, const VelocityCommand& 
     }
   }
 
-  // Body trajectory (Eq. 12 corrections are added by applyPlan()).
+  // Body trajectory (Eq. 12 corrections are added by applyPlan()); perceptive mode: posture over stairs/slopes.
   const Eigen::Vector3d plane = stancePlane();
-  body_target_ = body_.update(dt, cmd_, e.position, yawOf(R), plane[0] - robot_.legs[0].foot_radius);
+  posture_ = terrainPosture(yawOf(R));
+  // Safe hold (a leg found no ground within its search and the touchdown wait): the body stops too.
+  const VelocityCommand body_cmd = gait_.holding() ? VelocityCommand() : cmd_;
+  body_target_ = posture_.active ? body_.update(dt, body_cmd, e.position, yawOf(R), posture_.ground_z, posture_.roll,
+                                                posture_.pitch)
+                                 : body_.update(dt, body_cmd, e.position, yawOf(R), plane[0] - robot_.legs[0].foot_radius);
 
   // CBC over the stance legs (Eq. 16-21).
   stance_idx_.clear();

@@ -63,6 +63,12 @@ class Controller {
     bool fit_stance_plane_tilt = false; ///< Eq. 3 heights: tilted LSQ plane (true) or level mean (false)
     double plan_deadline = 0.15;        ///< [s] after the lift-off: later plans are ignored (blind step)
     double elevation_map_timeout = 1.0; ///< [s] an elevation map older than this gives no heights
+    /// Foothold guard (perceptive mode): a swing target whose footprint (the foot radius + 1 cm around it) has
+    /// an unknown cell or a height spread above foothold_max_step (the side or nose of a riser) moves to the
+    /// nearest point within foothold_search_radius whose footprint is known and flat.
+    bool foothold_guard = true;
+    double foothold_max_step = 0.02;     ///< [m] height spread allowed under the foot
+    double foothold_search_radius = 0.06;  ///< [m]
     void validate() const;
   };
 
@@ -82,6 +88,20 @@ class Controller {
     SwingTrajectory trajectory;
   };
 
+  /// The body posture over the terrain (perceptive mode, body.follow_terrain): the LSQ plane through the six
+  /// legs' support points / swing targets; `tilted` when it is stairs or a slope (r2 >= body.tilt_min_r2 or
+  /// spread >= body.tilt_min_spread, and slope >= body.tilt_min_slope), else the body stays level over the mean
+  /// height of those six points.
+  struct Posture {
+    bool active = false;    ///< perceptive posture (else the paper's level body over the stance feet)
+    bool tilted = false;
+    double r2 = 0.0;        ///< coefficient of determination of the plane fit [-]
+    double slope = 0.0;     ///< |gradient| of the plane [-]
+    double spread = 0.0;    ///< highest minus lowest of the six points [m]
+    double ground_z = 0.0;  ///< the plane under the body (ground, not foot centre) [m]
+    double roll = 0.0, pitch = 0.0;  ///< commanded attitude [rad] (before the low-pass and bound)
+  };
+
   /// What applyPlan() did with a plan.
   enum class PlanVerdict { kApplied, kWrongStep, kLate, kRejected };
 
@@ -94,9 +114,12 @@ class Controller {
 
   /// Enter / leave the safe damping stance (stale inputs, faults). Leaving restarts with a stand-up.
   void setDamping(bool on);
-  /// A plan for the swing of `step_id`: targets for `legs` (odom). Applied only for the current step, within
-  /// plan_deadline of its lift-off (controller time) and while its legs swing; the verdict is counted.
-  /// Planned targets stay fixed for the swing; Eq. 12 shifts the body by their mean offset.
+  /// A plan for the swing of `step_id`: footholds for `legs` on the terrain surface (odom; hexapod_msgs/
+  /// FootholdPlan: z from the elevation layer). Applied only for the current step, within plan_deadline of its
+  /// lift-off (controller time) and while its legs swing; the verdict is counted. The swing target is the foot
+  /// centre over the foothold: the highest terrain under the foot (the controller's heights) + the foot radius,
+  /// else the plan's z + the radius. Planned targets stay fixed for the swing; Eq. 12 shifts the body by their
+  /// mean offset.
   PlanVerdict applyPlan(unsigned step_id, const std::vector<int>& legs, const std::vector<Eigen::Vector3d>& footholds);
   void setFootholdRequestCallback(std::function<void(const FootholdRequestData&)> cb) { request_cb_ = std::move(cb); }
   /// Terrain heights for Eq. 3 from an elevation map stamped `stamp` [s] (controller time); unused once it is
@@ -108,6 +131,8 @@ class Controller {
   Mode mode() const { return mode_; }
   const std::vector<LegInfo>& legs() const { return legs_; }
   const BodyState& bodyTarget() const { return body_target_; }
+  /// The posture decision of the last tick.
+  const Posture& posture() const { return posture_; }
   const BodyState& bodyEstimate() const { return estimator_.estimate(); }
   const StateEstimator& estimator() const { return estimator_; }
   /// The torque-based contact estimate (used when SensorData carries no foot switches).
@@ -122,6 +147,11 @@ class Controller {
   unsigned blindSteps() const { return blind_steps_; }
   /// Number of restarts after a teleport (new epoch) or a time jump.
   unsigned restarts() const { return restarts_; }
+  /// Legs that found no ground within their search during a safe hold and swung back to their lift-off point.
+  unsigned retreats() const { return retreats_; }
+  /// Swing targets the foothold guard moved off an unknown cell or a riser / found no safe point for.
+  unsigned footholdsMoved() const { return footholds_moved_; }
+  unsigned footholdsUnsafe() const { return footholds_unsafe_; }
   unsigned plansLate() const { return plans_late_; }
   unsigned plansWrongStep() const { return plans_wrong_step_; }
   /// Updates whose velocity command was clamped (or zeroed as non-finite).
@@ -144,7 +174,17 @@ class Controller {
   void startStanding();
   void onLiftOff(const std::vector<int>& legs, double t);
   Eigen::Vector3d stancePlane() const;
+  Posture terrainPosture(double yaw) const;
   Eigen::Vector3d preplannedTarget(int leg, double t_sw_i) const;
+  /// The swing target (foot centre) of a planned foothold (terrain surface, odom).
+  Eigen::Vector3d plannedTarget(int leg, const Eigen::Vector3d& foothold) const;
+  /// Highest known terrain height within `radius` of (x, y) (centre and four points at the radius); NaN if none.
+  double footprintHeight(double x, double y, double radius) const;
+  /// The foothold guard: the nearest (x, y) within foothold_search_radius whose footprint is known and flat
+  /// (itself if it is), on rings of 1 cm; `top` = the highest height under the foot there. False if none.
+  bool safeFoothold(int leg, Eigen::Vector2d& xy, double& top) const;
+  /// Footprint of the foot at xy: known everywhere and flat; `top` = its highest height.
+  bool footprintSafe(int leg, const Eigen::Vector2d& xy, double& top) const;
   int groupOf(const std::vector<int>& legs) const;
 
   hexapod_description::RobotDescription robot_;
@@ -174,11 +214,15 @@ class Controller {
   std::vector<LegInfo> legs_;
   std::vector<double> contact_lost_time_;
   std::vector<double> swing_start_time_;
+  std::vector<Eigen::Vector3d> lift_off_point_;  ///< foot at its last lift-off (world): where a retreat goes
   std::vector<Eigen::Vector3d> stand_start_, q_;
   BodyState body_target_;
+  Posture posture_;
   VelocityCommand cmd_;
   unsigned step_id_ = 0, planned_steps_ = 0, blind_steps_ = 0, restarts_ = 0;
   unsigned plans_late_ = 0, plans_wrong_step_ = 0;
+  unsigned retreats_ = 0;
+  mutable unsigned footholds_moved_ = 0, footholds_unsafe_ = 0;
   uint64_t commands_clamped_ = 0;
   int swing_group_ = -1;
   std::vector<int> swing_legs_;
