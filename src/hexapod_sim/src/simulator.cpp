@@ -1,5 +1,6 @@
 #include <hexapod_sim/simulator.h>
 
+#include "joint_friction.h"
 #include "terrain_geometry.h"
 
 #include <hexapod_description/robot_description.h>
@@ -68,6 +69,19 @@ bool contactAdded(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, 
   return true;
 }
 
+/// btMultiBodyDynamicsWorld with a hook between the constraint solve (final velocities of the substep) and
+/// the integration of the positions: the implicit Coulomb joint friction acts there.
+class FrictionHookWorld : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  std::function<void(double)> after_solve;  ///< called with the substep length [s]
+
+  void solveInternalConstraints(btContactSolverInfo& info) override {
+    btMultiBodyDynamicsWorld::solveInternalConstraints(info);
+    if (after_solve) after_solve(info.m_timeStep);
+  }
+};
+
 }  // namespace
 
 struct Simulator::Impl {
@@ -119,12 +133,16 @@ struct Simulator::Impl {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<FrictionHookWorld> world;
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
-  /// Coulomb friction: one velocity-target-0 motor per actuated joint, impulse bounded by friction * h.
+  /// Coulomb friction, CoulombSolver::kBulletMotor: one velocity-target-0 motor per actuated joint, impulse
+  /// bounded by friction * h.
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> friction_motors;
+  /// Coulomb friction, CoulombSolver::kImplicit (joint_friction.h).
+  detail::ImplicitJointFriction friction;
+  bool implicit_friction = false;
 
   // actuator model state (SimConfig::actuators)
   std::deque<JointCommandData> pending;  ///< commands waiting out the transport delay (oldest first)
@@ -309,7 +327,7 @@ void Simulator::Impl::build(const std::vector<std::string>& actuated, const std:
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btMultiBodyConstraintSolver>();
-  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), collision_config.get());
+  world = std::make_unique<FrictionHookWorld>(dispatcher.get(), broadphase.get(), solver.get(), collision_config.get());
   world->setGravity(bt(cfg.gravity));
   auto& si = world->getSolverInfo();
   si.m_numIterations = cfg.solver_iterations;
@@ -419,17 +437,28 @@ void Simulator::Impl::build(const std::vector<std::string>& actuated, const std:
     }
   }
 
-  // 8. Coulomb joint friction (actuator model): a velocity constraint towards 0 whose impulse per step is
-  // bounded by coulomb_friction * h holds a joint against smaller torques and brakes a moving one with
-  // exactly coulomb_friction (no tanh creep, no stiff explicit term)
-  if (cfg.actuators.coulomb_friction > 0) {
+  // 8. Coulomb joint friction (actuator model, ActuatorConfig::coulomb_solver)
+  if (cfg.actuators.coulomb_friction > 0 && cfg.actuators.coulomb_solver == CoulombSolver::kImplicit) {
+    std::vector<int> dofs;
+    for (const auto& j : joints) dofs.push_back(6 + mb->getLink(j.mb_link).m_dofOffset);
+    std::vector<std::pair<btMultiBodyJointLimitConstraint*, int>> lim;
+    for (const auto& l : limits) lim.emplace_back(l.get(), 6 + mb->getLink(l->getLinkA()).m_dofOffset);
+    try {
+      friction.setup(mb.get(), dofs, cfg.actuators.coulomb_friction, lim, dispatcher.get());
+    } catch (const std::invalid_argument& e) {
+      throw SimError(src + ": " + e.what());
+    }
+    implicit_friction = true;
+    world->after_solve = [this](double h) { friction.apply(h); };
+  } else if (cfg.actuators.coulomb_friction > 0) {
+    // a velocity constraint towards 0 whose impulse per step is bounded by coulomb_friction * h
     const double h = cfg.dt / cfg.substeps;
     for (const auto& j : joints) {
       // Bullet solves a multibody constraint only in the island of a link collider
       if (!bodies[j.body].collider)
         throw SimError(src + ": joint '" + j.name + "' moves link '" + bodies[j.body].root_link +
                        "' that has no collision shape; Coulomb joint friction (SimConfig.actuators.coulomb_friction) "
-                       "needs one");
+                       "with CoulombSolver::kBulletMotor needs one");
       friction_motors.push_back(
           std::make_unique<btMultiBodyJointMotor>(mb.get(), j.mb_link, 0.0, cfg.actuators.coulomb_friction * h));
       world->addMultiBodyConstraint(friction_motors.back().get());
@@ -538,7 +567,7 @@ void Simulator::init(const Terrain& terrain) {
   if (config_.spawn_q.size() != n)
     throw SimError("SimConfig::spawn_q has " + std::to_string(config_.spawn_q.size()) + " values, the robot " +
                    std::to_string(n) + " joints");
-  state_.q = state_.qd = state_.tau = Eigen::VectorXd::Zero(n);
+  state_.q = state_.qd = state_.tau = state_.friction_tau = Eigen::VectorXd::Zero(n);
   impl_->motor_tau = Eigen::VectorXd::Zero(n);
   state_.feet.assign(impl_->feet.size(), FootContactState());
   loadTerrain(terrain);
@@ -645,7 +674,9 @@ void Simulator::resetRobot(const Eigen::Isometry3d& base_pose, const Eigen::Vect
   impl_->pending.clear();
   impl_->applied = command_;
   impl_->motor_tau.setZero();  // the hold command's PD torque at the reset pose
+  impl_->friction.resetWarmStart();
   state_.tau.setZero();
+  state_.friction_tau.setZero();
   error_.clear();
   updateState(true);
 }
@@ -722,6 +753,11 @@ void Simulator::step() {
       mb.addJointTorque(j.mb_link, applied);
     }
     impl_->world->stepSimulation(h, 0, h);
+  }
+  if (impl_->implicit_friction) {
+    state_.friction_tau = impl_->friction.impulses() / h;
+  } else if (!impl_->friction_motors.empty()) {
+    for (int i = 0; i < n; ++i) state_.friction_tau[i] = impl_->friction_motors[i]->getAppliedImpulse(0) / h;
   }
   ++state_.tick;
   state_.time = static_cast<double>(state_.tick) * config_.dt;

@@ -104,6 +104,9 @@ struct SimState {
   Eigen::VectorXd qd;   ///< joint velocities [rad/s]
   Eigen::VectorXd tau;  ///< motor torque of the last substep [N m]: PD torque after the actuator lag and the
                         ///< clamp to the effort limit, before joint friction (SimConfig::actuators)
+  Eigen::VectorXd friction_tau;  ///< Coulomb joint friction torque of the last substep [N m] (0 without it): the
+                                 ///< impulse of SimConfig::actuators.coulomb_solver over the substep; at rest it is
+                                 ///< whatever holds the joint (statically indeterminate in a closed chain of stance legs)
   std::vector<FootContactState> feet;  ///< foot order (footLinks())
   ImuState imu;
 };
