@@ -1,7 +1,8 @@
 // Benchmarks of the simulator core (no ROS): physics step time standing and walking (a scripted
 // tripod leg motion) on each shipped terrain, and depth-camera frame time at three resolutions.
-// Prints `BENCH sim.physics.<terrain>[.walking][.realistic] median_us= p99_us= rtf=` (.realistic: the
-// realistic profile's actuators: torque lag, delay, Coulomb friction constraints), `BENCH sim.sensors.measure
+// Prints `BENCH sim.physics.<terrain>[.walking][.realistic[.bullet_motor]] median_us= p99_us= rtf=` (.realistic: the
+// realistic profile's actuators: torque lag, delay, implicit Coulomb joint friction; .bullet_motor: the same
+// friction as Bullet joint-motor constraints, the reference it replaced), `BENCH sim.sensors.measure
 // median_us= p99_us=` (SensorModel::measure of the realistic profile, 18 joints) and
 // `BENCH sim.camera.<W>x<H>[.bullet] median_ms= p99_ms=`: the production Embree camera (with its sensor
 // model), and `.bullet` the tests' Bullet rayTest oracle (the ray cast alone) that it is chosen over.
@@ -34,9 +35,10 @@ std::string path(const std::string& rel) {
 }
 
 void physics(const hexapod_description::RobotDescription& desc, const std::string& terrain, bool walking,
-             bool realistic = false) {
+             bool realistic = false, bool bullet_motor = false) {
   SimConfig cfg;
   if (realistic) cfg.actuators = SensorProfile::realistic().actuators;
+  if (bullet_motor) cfg.actuators.coulomb_solver = CoulombSolver::kBulletMotor;
   cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
   cfg.spawn_position.z() = 0.27;
   Simulator sim(desc, loadTerrainFile(path("config/terrains/" + terrain + ".yaml")), cfg);
@@ -66,8 +68,9 @@ void physics(const hexapod_description::RobotDescription& desc, const std::strin
   mean /= n;
   // rtf from the mean step time (what a run achieves, including preemption by other processes) and
   // from the median (the simulator's own cost on a busy shared machine)
-  std::printf("BENCH sim.physics.%s%s%s median_us=%.1f p99_us=%.1f rtf=%.1f rtf_median=%.1f\n", terrain.c_str(),
-              walking ? ".walking" : "", realistic ? ".realistic" : "", percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean,
+  std::printf("BENCH sim.physics.%s%s%s%s median_us=%.1f p99_us=%.1f rtf=%.1f rtf_median=%.1f\n", terrain.c_str(),
+              walking ? ".walking" : "", realistic ? ".realistic" : "", bullet_motor ? ".bullet_motor" : "",
+              percentile(us, 0.5), percentile(us, 0.99), 1000.0 / mean,
               1000.0 / percentile(us, 0.5));
   std::fflush(stdout);
 }
@@ -129,8 +132,12 @@ int main() {
     physics(desc, t, false);
     physics(desc, t, true);
   }
-  physics(desc, "flat", true, true);
-  physics(desc, "strips", true, true);
+  for (const std::string t : {"flat", "strips"}) {
+    physics(desc, t, false, true);
+    physics(desc, t, true, true);
+  }
+  physics(desc, "flat", false, true, true);
+  physics(desc, "flat", true, true, true);
   sensors(desc);
   for (auto [w, h] : {std::pair{80, 60}, std::pair{160, 120}, std::pair{320, 240}})
     camera(desc, w, h, false, "strips", 60);

@@ -477,8 +477,9 @@ TEST(Actuators, HexapodStandsOnRealisticActuatorsAsOnIdealOnes) {
   EXPECT_LT((sb.state().q - sa.state().q).cwiseAbs().maxCoeff(), 0.6 / 150.0 + 1e-3);
 }
 
-TEST(Actuators, CoulombFrictionNeedsACollisionShapeOnTheMovingLink) {
-  // Bullet solves a joint constraint only in a collider's island: a silent no-op would be worse than an error
+TEST(Actuators, BulletMotorFrictionNeedsACollisionShapeOnTheMovingLink) {
+  // Bullet solves a joint constraint only in a collider's island: a silent no-op would be worse than an error.
+  // The implicit friction (the default) acts on the multibody itself and needs no shape.
   const std::string urdf = writeTemp(
       "<robot name='p'><link name='a'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' "
       "izz='1'/></inertial></link><link name='b'><inertial><mass value='1'/><inertia ixx='0.01' ixy='0' ixz='0' "
@@ -487,6 +488,7 @@ TEST(Actuators, CoulombFrictionNeedsACollisionShapeOnTheMovingLink) {
       ".urdf");
   ActuatorConfig act;
   act.coulomb_friction = 0.5;
+  act.coulomb_solver = CoulombSolver::kBulletMotor;
   try {
     Simulator sim(urdf, {}, {}, flatTerrain(-10.0), pendulumConfig(act, false));
     FAIL() << "expected SimError";
@@ -494,6 +496,114 @@ TEST(Actuators, CoulombFrictionNeedsACollisionShapeOnTheMovingLink) {
     EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(Simulator(urdf, {}, {}, flatTerrain(-10.0), pendulumConfig(ActuatorConfig(), false)));
+  act.coulomb_solver = CoulombSolver::kImplicit;
+  Simulator sim(urdf, {}, {}, flatTerrain(-10.0), pendulumConfig(act, false));
+  ASSERT_TRUE(sim.setCommand(effortCommand(0.4)));
+  for (int k = 0; k < 500; ++k) sim.step();
+  EXPECT_EQ(sim.state().qd[0], 0.0);  // 0.4 < 0.5 N m: held (I about the axis 0.01 kg m^2)
+  ASSERT_TRUE(sim.setCommand(effortCommand(0.6)));
+  for (int k = 0; k < 500; ++k) sim.step();
+  EXPECT_NEAR(sim.state().qd[0], 0.1 / 0.01 * 0.5, 1e-9);
+}
+
+// The implicit Coulomb friction against analytic mechanics of one joint of known inertia (the pendulum
+// without gravity, I = 0.26 kg m^2 about its hinge).
+
+TEST(Actuators, KineticFrictionDeceleratesAJointAtCOverIAndStopsItDead) {
+  ActuatorConfig act;
+  act.coulomb_friction = 0.6;
+  Simulator sim(pendulumUrdf(), {}, {}, flatTerrain(-10.0), pendulumConfig(act, false));
+  ASSERT_TRUE(sim.setCommand(effortCommand(1.6)));  // spin up: net 1.0 N m for 0.3 s
+  for (int k = 0; k < 300; ++k) sim.step();
+  const double qd0 = sim.state().qd[0], h = 1e-3, decel = 0.6 / kPendulumInertia;
+  EXPECT_NEAR(qd0, 0.3 / kPendulumInertia, 1e-9);
+  EXPECT_NEAR(sim.state().friction_tau[0], -0.6, 1e-12);
+  ASSERT_TRUE(sim.setCommand(effortCommand(0.0)));
+  // qd_k = qd0 - k h c / I until the step that would reverse it, which ends at exactly 0
+  const int stop = static_cast<int>(std::ceil(qd0 / (decel * h)));
+  for (int k = 1; k <= stop + 2000; ++k) {
+    sim.step();
+    const double expected = std::max(0.0, qd0 - k * h * decel);
+    ASSERT_NEAR(sim.state().qd[0], expected, 1e-9) << k;
+    if (k < stop) {
+      ASSERT_NEAR(sim.state().friction_tau[0], -0.6, 1e-9) << k;
+    } else if (k > stop) {  // at rest and unloaded: no chatter, no friction torque (round-off only)
+      ASSERT_LT(std::abs(sim.state().qd[0]), 1e-15) << k;
+      ASSERT_LT(std::abs(sim.state().friction_tau[0]), 1e-12) << k;
+    }
+  }
+}
+
+TEST(Actuators, CoulombFrictionHoldsUpToItsLevelWithoutCreepAndSlipsJustAbove) {
+  ActuatorConfig act;
+  act.coulomb_friction = 0.6;
+  for (double fraction : {0.9, 0.99, -0.999}) {
+    Simulator sim(pendulumUrdf(), {}, {}, flatTerrain(-10.0), pendulumConfig(act, false));
+    ASSERT_TRUE(sim.setCommand(effortCommand(fraction * 0.6)));
+    for (int k = 0; k < 3000; ++k) sim.step();
+    // 3 s under the load: not a nanoradian of creep (the goal is < 1 mrad/s), friction = -load exactly
+    EXPECT_LT(std::abs(sim.state().q[0]), 1e-9) << fraction;
+    EXPECT_EQ(sim.state().qd[0], 0.0) << fraction;
+    EXPECT_NEAR(sim.state().friction_tau[0], -fraction * 0.6, 1e-12) << fraction;
+  }
+  {  // 5 % above: accelerates with the excess, 0.03 N m / I
+    Simulator sim(pendulumUrdf(), {}, {}, flatTerrain(-10.0), pendulumConfig(act, false));
+    ASSERT_TRUE(sim.setCommand(effortCommand(1.05 * 0.6)));
+    for (int k = 0; k < 1000; ++k) sim.step();
+    EXPECT_NEAR(sim.state().qd[0], 0.03 / kPendulumInertia * 1.0, 1e-9);
+  }
+}
+
+namespace {
+/// The hexapod floating without gravity far above the ground, its joints driven by a PD towards targets that
+/// move (some joints stick, some slide): the joints are coupled through the body and each other.
+std::vector<Eigen::VectorXd> floatingHexapodRun(const ActuatorConfig& act, std::vector<Eigen::VectorXd>* friction) {
+  const auto desc = hexapod_sim_test::loadDesc();
+  SimConfig cfg;
+  cfg.gravity = Eigen::Vector3d::Zero();
+  cfg.spawn_q = hexapod_description::stanceJointPositions(desc, 0.24, 0.23);
+  cfg.actuators = act;
+  Simulator sim(desc, flatTerrain(-10.0), cfg);
+  std::vector<Eigen::VectorXd> q;
+  JointCommandData cmd = JointCommandData::hold(cfg.spawn_q, 3.0, 0.05);
+  for (int k = 0; k < 600; ++k) {
+    for (int i = 0; i < 18; ++i) cmd.position[i] = cfg.spawn_q[i] + 0.3 * std::sin(0.01 * k * (1 + i % 5) + i);
+    EXPECT_TRUE(sim.setCommand(cmd));
+    sim.step();
+    q.push_back(sim.state().q);
+    if (friction) friction->push_back(sim.state().friction_tau);
+  }
+  return q;
+}
+}  // namespace
+
+TEST(Actuators, ImplicitFrictionMatchesBulletsJointMotorsOnTheFloatingHexapod) {
+  // no contacts: both solve the same LCP of 18 coupled joints (Bullet's by sequential impulses), so the runs
+  // agree; the friction matters (a run without it is far off) and both stick and slide occur
+  ActuatorConfig act;
+  act.coulomb_friction = 0.6;
+  std::vector<Eigen::VectorXd> fi, fm;
+  const auto implicit = floatingHexapodRun(act, &fi);
+  act.coulomb_solver = CoulombSolver::kBulletMotor;
+  const auto motor = floatingHexapodRun(act, &fm);
+  const auto none = floatingHexapodRun(ActuatorConfig(), nullptr);
+  double diff = 0, effect = 0;
+  int stuck = 0, sliding = 0;
+  for (size_t k = 0; k < implicit.size(); ++k) {
+    diff = std::max(diff, (implicit[k] - motor[k]).cwiseAbs().maxCoeff());
+    effect = std::max(effect, (implicit[k] - none[k]).cwiseAbs().maxCoeff());
+    for (int i = 0; i < 18; ++i) {
+      if (std::abs(std::abs(fi[k][i]) - 0.6) < 1e-9) ++sliding;
+      else ++stuck;
+    }
+    EXPECT_LT((fi[k] - fm[k]).cwiseAbs().maxCoeff(), 0.02) << k;
+  }
+  EXPECT_LT(diff, 1e-5);
+  EXPECT_GT(effect, 0.05);
+  std::printf("implicit vs Bullet motors: max |dq| %.3g rad; without friction: %.3g rad; %d stuck, %d sliding\n", diff,
+              effect, stuck, sliding);
+  EXPECT_GT(stuck, 1000);
+  EXPECT_GT(sliding, 1000);
 }
 
 TEST(SensorModel, DriverVelocityOfASwingingPendulumMatchesTheTruthHalfAWindowAgo) {
