@@ -69,7 +69,9 @@ sensors:
       time_constant: 0.003            # [s] first-order torque lag (issue 10: ~3 ms)
       delay_ticks: 1                  # one tick of transport delay (issue 10)
       coulomb_friction: 0.6           # [N m] ~1-1.5 % of the 40/60 N m peak of a low-ratio geared BLDC
-                                      # joint (order of magnitude of published QDD friction identification)
+                                      # joint (order of magnitude of published QDD friction identification);
+                                      # solved implicitly per physics step: holds below, brakes with exactly it
+                                      # above (docs/simulator.md)
       viscous_friction: 0.05          # [N m s/rad] same source; the URDF damping (0.1) acts in addition
   ideal:                             # exact truth: no noise, no bias, exact angles and rates, IMU orientation
     imu:

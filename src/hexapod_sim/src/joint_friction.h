@@ -106,7 +106,14 @@ class ImplicitJointFriction {
     for (int i = 0; i < nj; ++i) b_[i] = vel[dofs_[i]];
     for (int i = 0; i < nj; ++i)
       for (int k = 0; k < nj; ++k) w_(i, k) = a_(dofs_[i], dofs_[k]);
-    if (m > 0) projectOutConstraints(m, nj);
+    if (m > 0 && !projectOutConstraints(m, nj)) {
+      // rows so dependent that even the regularised G A G^T is not positive definite (never seen): this step
+      // without holding the constraints
+      for (int i = 0; i < nj; ++i)
+        for (int k = 0; k < nj; ++k) w_(i, k) = a_(dofs_[i], dofs_[k]);
+      rows_ = 0;
+    }
+    const int mc = rows_;
 
     // projected Gauss-Seidel; v = W p + qd+ (the joints' velocities after friction) is kept up to date. When
     // the constraints' own residual velocities (Bullet's contact error correction) cannot all be stopped, p is
@@ -130,11 +137,15 @@ class ImplicitJointFriction {
       last_sweeps_ = sweep + 1;
       if ((v_ - v_prev_).cwiseAbs().maxCoeff() < kVelocityTolerance) break;
     }
+    // the change of kinetic energy, 1/2 p^T W p + qd+^T p = 1/2 p^T (v + qd+), is never positive at the optimum;
+    // should the sweeps stop early from a bad warm start, no friction beats friction that adds energy
+    if (0.5 * p_.dot(v_ + b_) > 0.0) p_.setZero();
 
     // dv = A S^T p - A G^T lambda, lambda = (G A G^T)^-1 (G A S^T) p = L^-T Z p
     dv_.setZero();
     for (int i = 0; i < nj; ++i) dv_ += a_.col(dofs_[i]) * p_[i];
-    if (m > 0) {
+    if (mc > 0) {
+      const int m = mc;
       for (int r = 0; r < m; ++r) lam_[r] = z_.row(r).dot(p_);
       for (int r = m - 1; r >= 0; --r) {  // L^T lambda = Z p
         double s = lam_[r];
@@ -144,7 +155,7 @@ class ImplicitJointFriction {
       for (int r = 0; r < m; ++r) dv_ -= ag_.col(r) * lam_[r];
     }
     mb_->applyDeltaVeeMultiDof(dv_.data(), 1.0);
-    last_rows_ = m;
+    last_rows_ = mc;
   }
 
   /// Friction impulses of the last step [N m s], in `dofs` order.
@@ -273,7 +284,8 @@ class ImplicitJointFriction {
       Eigen::Matrix<double, kMaxCols, kMaxCols> l;
       for (int r = 0; r < k; ++r)
         for (int s = 0; s < k; ++s) l(r, s) = m_(g[r], g[s]);
-      if (!cholesky(l.data(), k, kMaxCols)) throw std::runtime_error("implicit joint friction: singular mass matrix");
+      if (!cholesky(l.data(), k, kMaxCols))
+        throw std::domain_error("implicit joint friction: the mass matrix is not positive definite (non-finite state?)");
       // inverse of the block: L^-T L^-1, column by column
       Eigen::Matrix<double, kMaxCols, kMaxCols> inv;
       for (int c = 0; c < k; ++c) {
@@ -309,7 +321,8 @@ class ImplicitJointFriction {
     }
     if (!floating) return;
     Eigen::Matrix<double, 6, 6> abb = Eigen::Matrix<double, 6, 6>::Identity();
-    if (!cholesky(schur.data(), 6, 6)) throw std::runtime_error("implicit joint friction: singular base inertia");
+    if (!cholesky(schur.data(), 6, 6))
+      throw std::domain_error("implicit joint friction: the base inertia is not positive definite (non-finite state?)");
     for (int c = 0; c < 6; ++c) {
       double* x = abb.col(c).data();
       for (int r = 0; r < 6; ++r) {
@@ -395,28 +408,32 @@ class ImplicitJointFriction {
   }
 
   /// W -= Z^T Z with G A G^T = L L^T and Z = L^-1 (G A S^T); keeps A G^T, L and Z for the velocity update.
-  void projectOutConstraints(int m, int nj) {
+  /// False if G A G^T is not positive definite even regularised.
+  bool projectOutConstraints(int m, int nj) {
     for (int r = 0; r < m; ++r) {  // A G^T from G's nonzeros
       const Row& row = g_[r];
       auto col = ag_.col(r);
       col.setZero();
       for (size_t k = 0; k < row.cols->size(); ++k) col += a_.col((*row.cols)[k]) * row.coef(static_cast<Eigen::Index>(k));
     }
-    double dmax = 0.0;
-    for (int r = 0; r < m; ++r) {
-      const Row& row = g_[r];
-      for (int c = 0; c <= r; ++c) {
-        double v = 0.0;
-        for (size_t k = 0; k < row.cols->size(); ++k) v += row.coef(static_cast<Eigen::Index>(k)) * ag_((*row.cols)[k], c);
-        l_(r, c) = v;
+    // a tiny regularisation: the points of one foot, or a limit and a contact, can be dependent; more if needed
+    bool factored = false;
+    for (double reg : {1e-10, 1e-6, 1e-2}) {
+      double dmax = 0.0;
+      for (int r = 0; r < m; ++r) {
+        const Row& row = g_[r];
+        for (int c = 0; c <= r; ++c) {
+          double v = 0.0;
+          for (size_t k = 0; k < row.cols->size(); ++k)
+            v += row.coef(static_cast<Eigen::Index>(k)) * ag_((*row.cols)[k], c);
+          l_(r, c) = v;
+        }
+        dmax = std::max(dmax, l_(r, r));
       }
-      dmax = std::max(dmax, l_(r, r));
+      for (int r = 0; r < m; ++r) l_(r, r) += reg * dmax + 1e-300;
+      if ((factored = cholesky(l_.data(), m, static_cast<int>(l_.rows())))) break;
     }
-    // a tiny regularisation: the points of one foot, or a limit and a contact, can be dependent
-    const double reg = kRegularisation * dmax + 1e-300;
-    for (int r = 0; r < m; ++r) l_(r, r) += reg;
-    if (!cholesky(l_.data(), m, static_cast<int>(l_.rows())))
-      throw std::runtime_error("implicit joint friction: the constraint matrix is not positive definite");
+    if (!factored) return false;
     for (int i = 0; i < nj; ++i) {  // Z = L^-1 (G A S^T): column i is row dofs_[i] of A G^T
       for (int r = 0; r < m; ++r) {
         double s = ag_(dofs_[i], r);
@@ -430,9 +447,8 @@ class ImplicitJointFriction {
         w_(r, c) = v;
         w_(c, r) = v;
       }
+    return true;
   }
-
-  static constexpr double kRegularisation = 1e-10;
 
   btMultiBody* mb_ = nullptr;
   btDispatcher* dispatcher_ = nullptr;

@@ -752,7 +752,12 @@ void Simulator::step() {
       if (act.viscous_friction > 0) applied -= act.viscous_friction * qd;
       mb.addJointTorque(j.mb_link, applied);
     }
-    impl_->world->stepSimulation(h, 0, h);
+    try {
+      impl_->world->stepSimulation(h, 0, h);
+    } catch (const std::domain_error& e) {  // the implicit joint friction on a broken state
+      error_ = std::string(e.what()) + " at tick " + std::to_string(state_.tick);
+      throw SimError(error_);
+    }
   }
   if (impl_->implicit_friction) {
     state_.friction_tau = impl_->friction.impulses() / h;

@@ -302,21 +302,25 @@ TEST_F(HexapodStanding, BadCommandsAreRejectedAndCounted) {
 }
 
 TEST_F(HexapodStanding, ExplodingStateStopsWithAnError) {
-  // A numerical blow-up injected through the one input the core does not validate.
+  // A numerical blow-up injected through the one input the core does not validate; also with the implicit
+  // Coulomb joint friction, which meets the broken state inside Bullet's step.
   cfg.gravity = Eigen::Vector3d(0, 0, std::nan(""));
-  Simulator sim(desc, flatTerrain(-100.0), cfg);
-  bool thrown = false;
-  for (int k = 0; k < 100 && !thrown; ++k) {
-    try {
-      sim.step();
-    } catch (const SimError& e) {
-      thrown = true;
-      EXPECT_NE(std::string(e.what()).find("tick"), std::string::npos);
+  for (double coulomb : {0.0, 0.6}) {
+    cfg.actuators.coulomb_friction = coulomb;
+    Simulator sim(desc, flatTerrain(-100.0), cfg);
+    bool thrown = false;
+    for (int k = 0; k < 100 && !thrown; ++k) {
+      try {
+        sim.step();
+      } catch (const SimError& e) {
+        thrown = true;
+        EXPECT_NE(std::string(e.what()).find("tick"), std::string::npos) << e.what();
+      }
     }
+    EXPECT_TRUE(thrown) << coulomb;
+    EXPECT_TRUE(sim.failed()) << coulomb;
+    EXPECT_THROW(sim.step(), SimError);  // refuses to continue
   }
-  EXPECT_TRUE(thrown);
-  EXPECT_TRUE(sim.failed());
-  EXPECT_THROW(sim.step(), SimError);  // refuses to continue
 }
 
 TEST_F(HexapodStanding, StandsOnStripsToo) {
