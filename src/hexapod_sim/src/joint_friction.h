@@ -153,6 +153,10 @@ class ImplicitJointFriction {
         lam_[r] = s / l_(r, r);
       }
       for (int r = 0; r < m; ++r) dv_ -= ag_.col(r) * lam_[r];
+      // the contacts' share of the friction (the impulse -lambda along each row) joins Bullet's normal
+      // impulses, which the contact monitor reads as the feet's loads
+      for (int r = 0; r < m; ++r)
+        if (g_[r].point) g_[r].point->m_appliedImpulse = std::max(0.0, g_[r].point->m_appliedImpulse - g_[r].sign * lam_[r]);
     }
     mb_->applyDeltaVeeMultiDof(dv_.data(), 1.0);
     last_rows_ = mc;
@@ -188,6 +192,8 @@ class ImplicitJointFriction {
   struct Row {
     const std::vector<int>* cols = nullptr;
     Eigen::Matrix<double, 1, kMaxCols> coef;
+    btManifoldPoint* point = nullptr;  ///< the normal row of a contact point: its Bullet contact
+    double sign = 0.0;                 ///< +1: the robot is the manifold's body A (the normal points at it)
   };
 
   static Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
@@ -371,10 +377,11 @@ class ImplicitJointFriction {
       Row& row = nextRow();
       row.cols = &limit_cols_[l];
       row.coef(0) = 1.0;
+      row.point = nullptr;
     }
     const int nm = dispatcher_->getNumManifolds();
     for (int k = 0; k < nm; ++k) {
-      const btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(k);
+      btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(k);
       const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
       const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
       const bool robot0 = c0 && c0->m_multiBody == mb_, robot1 = c1 && c1->m_multiBody == mb_;
@@ -382,7 +389,7 @@ class ImplicitJointFriction {
       const int link = (robot0 ? c0 : c1)->m_link;
       if (link < 0 && base0_ == 6) continue;  // a contact on a fixed base moves nothing
       for (int q = 0; q < man->getNumContacts(); ++q) {
-        const btManifoldPoint& cp = man->getContactPoint(q);
+        btManifoldPoint& cp = man->getContactPoint(q);
         if (!(cp.getAppliedImpulse() > 0.0)) continue;
         const Eigen::Vector3d point = eig(robot0 ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB());
         btVector3 t1, t2;
@@ -390,6 +397,8 @@ class ImplicitJointFriction {
         const Eigen::Vector3d dirs[3] = {eig(cp.m_normalWorldOnB), eig(t1), eig(t2)};
         for (const auto& d : dirs) {
           Row& row = nextRow();
+          row.point = &d == &dirs[0] ? &cp : nullptr;
+          row.sign = robot0 ? 1.0 : -1.0;
           if (link >= 0) {
             const Link& lk = links_[link];
             row.cols = &lk.cols;

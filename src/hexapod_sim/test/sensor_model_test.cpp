@@ -475,6 +475,18 @@ TEST(Actuators, HexapodStandsOnRealisticActuatorsAsOnIdealOnes) {
   EXPECT_LT(sb.state().base_linear_velocity.norm(), 1e-2);
   // 0.6 N m of friction against kp = 150: at most 4 mrad of joint error more than the ideal actuators
   EXPECT_LT((sb.state().q - sa.state().q).cwiseAbs().maxCoeff(), 0.6 / 150.0 + 1e-3);
+  // the feet carry the weight: the contacts' share of the joint friction is in the reported loads
+  double fz = 0, fz_motor = 0;
+  for (const auto& f : sb.state().feet) fz += f.normal_force;
+  const double weight = sb.totalMass() * 9.81;
+  EXPECT_NEAR(fz, weight, 0.02 * weight);
+  SimConfig c = b;
+  c.actuators.coulomb_solver = CoulombSolver::kBulletMotor;
+  Simulator sc(desc, flatTerrain(), c);
+  ASSERT_TRUE(sc.setCommand(hold));
+  for (int k = 0; k < 1500; ++k) sc.step();
+  for (const auto& f : sc.state().feet) fz_motor += f.normal_force;
+  EXPECT_NEAR(fz_motor, weight, 0.02 * weight);  // (how six feet share it is statically indeterminate)
 }
 
 TEST(Actuators, BulletMotorFrictionNeedsACollisionShapeOnTheMovingLink) {
