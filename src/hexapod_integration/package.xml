@@ -13,6 +13,7 @@
   <depend>hexapod_sim</depend>
   <depend>hexapod_perception</depend>
   <depend>hexapod_planner</depend>
+  <depend>urdfdom</depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>geometry_msgs</depend>
