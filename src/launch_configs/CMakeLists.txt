@@ -41,6 +41,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(launch_configs_walk_experiment_rostest test/walk_experiment_node.test test/walk_experiment_rostest.cpp)
   target_link_libraries(launch_configs_walk_experiment_rostest ${catkin_LIBRARIES})
   add_dependencies(launch_configs_walk_experiment_rostest walk_experiment ${catkin_EXPORTED_TARGETS})
+  # walk_experiment decides on stamps: a scripted robot at 20x real time that obeys /cmd_vel late
+  add_rostest_gtest(launch_configs_walk_experiment_timeline_rostest test/walk_experiment_timeline.test
+    test/walk_experiment_timeline_rostest.cpp)
+  target_link_libraries(launch_configs_walk_experiment_timeline_rostest ${catkin_LIBRARIES})
+  add_dependencies(launch_configs_walk_experiment_timeline_rostest walk_experiment ${catkin_EXPORTED_TARGETS})
   add_rostest_gtest(launch_configs_msg_roundtrip_rostest test/msg_roundtrip.test test/msg_roundtrip_rostest.cpp)
   target_link_libraries(launch_configs_msg_roundtrip_rostest ${catkin_LIBRARIES})
   add_dependencies(launch_configs_msg_roundtrip_rostest ${catkin_EXPORTED_TARGETS})
@@ -51,4 +56,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests launch_configs_stack_rostest)
   add_rostest(test/stack_blind_flat.test DEPENDENCIES launch_configs_stack_rostest)
   add_rostest(test/stack_perceptive_strips.test DEPENDENCIES launch_configs_stack_rostest)
+
+  # The experiment runner (scripts/experiment.py): its run list, launch args and merge on synthetic runs, then
+  # two short runs of the stack with --jobs 2 merged into one results.json.
+  catkin_run_tests_target(experiment runner check-experiment_runner.xml
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/experiment_runner_test.py --xunit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/check-experiment_runner.xml")
 endif()
