@@ -502,7 +502,7 @@ def span(values):
     return ", ".join(str(v) for v in vs) if vs else "?"
 
 
-def write_report(path, rows, runs, extra=""):
+def write_report(path, rows, runs, extra="", elapsed=None):
     settings = [r.get("settings") or {} for r in runs]
     seeds = sorted({r["seed"] for r in runs})
     terrains = span(os.path.basename(s["terrain"]) if s.get("terrain") else None for s in settings)
@@ -543,13 +543,15 @@ def write_report(path, rows, runs, extra=""):
     done = [r for r in runs if "slips" in r and r["result"] == "completed" and (r.get("settings") or {}).get("distance")]
     if done:
         off = [abs(r["distance"] - r["settings"]["distance"]) for r in done]
-        lines += ["", f"Distance walked against the request: {min(r['distance'] for r in done):.3f}–"
-                  f"{max(r['distance'] for r in done):.3f} m over {len(done)} completed runs, at most "
-                  f"{max(off) * 100:.1f} cm off (one stride: {STRIDE * 100:.0f} cm); contact messages lost: "
+        lines += ["", f"Distance walked against the request: {min(r['distance'] for r in done):.4f}–"
+                  f"{max(r['distance'] for r in done):.4f} m over {len(done)} completed runs, at most "
+                  f"{max(off) * 1000:.1f} mm off (one stride: {STRIDE * 100:.0f} cm); contact messages lost: "
                   f"{sum(r.get('contact_msgs_dropped') or 0 for r in done)}."]
     hosts = sorted({r.get("host") for r in runs if r.get("host")})
-    lines += ["", f"Wall time of the runs: {hms(sum(r.get('wall_time') or 0 for r in runs))} in total"
-              + (f", on {', '.join(hosts)}" if hosts else "") + "."]
+    lines += ["", f"Wall time: {hms(sum(r.get('wall_time') or 0 for r in runs))} of runs added up"
+              + (f", on {', '.join(hosts)}" if hosts else "")
+              + (f"; this invocation {hms(elapsed['wall_time'])} with {elapsed['jobs']} at once" if elapsed else "")
+              + "."]
     lines += ["", "## Runs", "",
               "| run | result | slips | edge touchdowns | distance (m) | roll var | pitch var | est. drift (m) "
               "| est. yaw drift (°) | est. roll/pitch RMS (°) | est. velocity RMS (m/s) | map RMSE (cm) | wall (s) |",
@@ -571,7 +573,7 @@ def write_report(path, rows, runs, extra=""):
         f.write("\n".join(lines) + "\n")
 
 
-def merge(sources, out, extra=""):
+def merge(sources, out, extra="", elapsed=None):
     """results.json (`summary` per mode, every run; `families` per family when there are several) and
     report.md in `out` from the run JSONs of `sources` (files or directories). Returns the runs."""
     runs = collect(sources)
@@ -580,11 +582,13 @@ def merge(sources, out, extra=""):
     doc = {"sensor_profile": span(r.get("sensor_profile") for r in runs),
            "clock": span((r.get("settings") or {}).get("clock") for r in runs),
            "summary": rows, "runs": runs}
+    if elapsed:
+        doc["elapsed"] = elapsed  # the invocation that ran the runs: wall time, jobs
     families = sorted({r.get("family") for r in runs if r.get("family")})
     if families:
         doc["families"] = {f: summarise([r for r in runs if r.get("family") == f]) for f in families}
     write_json(os.path.join(out, "results.json"), doc)
-    write_report(os.path.join(out, "report.md"), rows, runs, extra)
+    write_report(os.path.join(out, "report.md"), rows, runs, extra, elapsed)
     print(f"[experiment] {len(runs)} runs merged: {os.path.join(out, 'results.json')}, "
           f"{os.path.join(out, 'report.md')}", flush=True)
     return runs
@@ -694,8 +698,9 @@ def main(argv=None):
             print(one_command(run, args))
         return 0
     print(f"[experiment] {len(runs)} runs, {args.jobs} at once, clock {args.clock}, out {args.out}", flush=True)
+    t0 = time.time()
     paths = execute(runs, args)
-    merged = merge(paths, args.out)
+    merged = merge(paths, args.out, elapsed={"wall_time": time.time() - t0, "jobs": args.jobs})
     print(f"[experiment] report: {os.path.join(args.out, 'report.md')}")
     return 0 if len(merged) == len(runs) and all("slips" in r for r in merged) else 1
 

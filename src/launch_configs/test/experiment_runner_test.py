@@ -215,10 +215,10 @@ class TwoRunsOfTheStack(unittest.TestCase):
                 self.assertGreaterEqual(r["distance"], distance)
                 self.assertEqual(r["contact_msgs_dropped"], 0)
                 self.assertEqual(r["settings"]["clock"], "wall")
-            # the two ran at once: together in less wall time than one after the other
+            # the two ran at once: the invocation took clearly less than the runs one after the other
             walls = [r["wall_time"] for r in doc["runs"]]
             print(f"run wall times {walls}, invocation {wall:.1f} s")
-            self.assertLess(wall, sum(walls) + 5.0)
+            self.assertLess(wall, sum(walls) - 0.5 * min(walls))
             # merged again from two "machines"
             a, bdir, merged = (os.path.join(out, d) for d in ("m1", "m2", "merged"))
             os.makedirs(a)
