@@ -57,9 +57,10 @@ CLOCKS = ("sim", "wall")
 # The clock used when --clock is not given, if walk_experiment.launch has the `clock` arg (otherwise `wall`).
 DEFAULT_CLOCK = "sim"
 # Launch args that not every walk_experiment.launch declares (roslaunch rejects an undeclared arg), with the
-# value that is the launch's behaviour without the arg: passed whenever the launch declares them; when it
-# does not, omitted at that value and an error at any other.
-OPTIONAL_LAUNCH_ARGS = {"clock": "wall", "planner_solver": "lbfgs", "max_adjustment": "0"}
+# value that is the launch's behaviour without the arg ("": the planner's own setting). A mode's or the
+# clock's value is passed when the launch declares the arg; when it does not, it is left out at that value
+# and an error at any other.
+OPTIONAL_LAUNCH_ARGS = {"clock": "wall", "planner_solver": "", "max_adjustment": "0"}
 PROFILES = ("realistic", "ideal")
 STRIDE = 0.09  # [m] one step of the tripod trot at 0.15 m/s: the tolerance of the distance walked
 # estimator and map columns of a run's JSON (walk_experiment), summarised as medians over the runs
@@ -105,10 +106,8 @@ def run_label(mode, seed, family=None):
 def launch_args(mode, clock, declared):
     """walk_experiment.launch args of a mode and clock (without the per-run ones: terrain, output, ...)."""
     fixed = {k: v for k, v in MODES[mode].items() if k not in OPTIONAL_LAUNCH_ARGS}
-    wanted = {"clock": clock, "planner_solver": "lbfgs", "max_adjustment": "0"}
+    wanted = {"clock": clock}
     wanted.update({k: v for k, v in MODES[mode].items() if k in OPTIONAL_LAUNCH_ARGS})
-    if MODES[mode].get("blind") == "true":  # no planner: its settings do not apply
-        wanted = {"clock": clock}
     fixed.update(resolve_optional_args(wanted, declared))
     return fixed
 
@@ -201,8 +200,10 @@ def settings_of(args):
 
 def run_once(mode, seed, out_dir, args, declared, snapshots=None):
     """One run: its roslaunch on a master port of its own, in a process group of its own (ended on any exit
-    of this function); writes `<out>/<label>.json`: the node's metrics plus `mode`, `seed`, `wall_time`,
-    `host` and the runner's `settings` (a stub with `result` = "no result" when the node wrote nothing)."""
+    of this function); writes `<out>/<label>.json`: the node's metrics plus `mode`, `seed`, the runner's
+    `settings`, and in the `wall` object (what differs between two runs of the same settings) the run's
+    `runner_time` [s], `host` and `command` (a stub with `result` = "no result" when the node wrote
+    nothing). With `snapshots` (rviz under Xvfb) the run uses the ROS stack (clock:=wall)."""
     label = run_label(mode, seed, args.family)
     result = os.path.join(out_dir, f"{label}.json")
     log = os.path.join(out_dir, f"{label}.log")
@@ -216,7 +217,7 @@ def run_once(mode, seed, out_dir, args, declared, snapshots=None):
     xvfb = None
     largs = [f"terrain:={terrain}", f"output:={result}", f"label:={label}", f"speed:={args.speed}",
              f"distance:={args.distance}", f"timeout:={args.sim_timeout}", f"sensor_profile:={args.profile}"]
-    largs += [f"{k}:={v}" for k, v in launch_args(mode, args.clock, declared).items()]
+    largs += [f"{k}:={v}" for k, v in launch_args(mode, "wall" if snapshots else args.clock, declared).items()]
     if args.max_rtf is not None:
         largs.append(f"max_real_time_factor:={args.max_rtf}")
     if snapshots:
@@ -272,8 +273,12 @@ def run_once(mode, seed, out_dir, args, declared, snapshots=None):
     if r is None:
         print(f"[experiment] {label}: no result (see {log})", flush=True)
         r = {"label": label, "result": outcome, "log": log}
-    r.update(label=label, mode=mode, seed=seed, wall_time=wall, host=socket.gethostname(),
-             settings=settings_of(args), command=" ".join(shlex.quote(c) for c in cmd))
+    r.update(label=label, mode=mode, seed=seed, settings=settings_of(args))
+    if snapshots:
+        r["settings"]["clock"] = "wall"
+    w = r.get("wall") if isinstance(r.get("wall"), dict) else {}
+    w.update(runner_time=wall, host=socket.gethostname(), command=" ".join(shlex.quote(c) for c in cmd))
+    r["wall"] = w
     r.setdefault("sensor_profile", args.profile)
     write_json(result, r)
     if "slips" in r:
@@ -377,7 +382,8 @@ def execute(runs, args):
                     r = {"result": f"no JSON (exit {p.returncode})"}
                 elapsed = time.time() - t0
                 eta = elapsed / done * (total - done)
-                what = (f"{r['result']}, {r['slips']} slips, {r['distance']:.3f} m, {r.get('wall_time', 0):.0f} s"
+                run_s = (r.get("wall") or {}).get("runner_time", 0.0) if isinstance(r.get("wall"), dict) else 0.0
+                what = (f"{r['result']}, {r['slips']} slips, {r['distance']:.3f} m, {run_s:.0f} s"
                         if "slips" in r else r["result"])
                 print(f"[experiment] {done}/{total} {label}: {what} | elapsed {hms(elapsed)}, "
                       f"ETA {hms(eta)} ({args.jobs} at once)", flush=True)
@@ -423,7 +429,10 @@ def load_run(path):
     if m and m.group("family") and "family" not in r:
         r["family"] = m.group("family")
     r.setdefault("family", (r.get("settings") or {}).get("family"))
-    r.setdefault("wall_time", 0.0)
+    wall = r.get("wall") if isinstance(r.get("wall"), dict) else {}
+    r.setdefault("wall_time", wall.get("runner_time", 0.0))  # for the summary and report
+    if wall.get("host"):
+        r.setdefault("host", wall["host"])
     r["source"] = os.path.abspath(path)
     return r
 

@@ -45,7 +45,7 @@ def fake_run(label, mode, seed, **kw):
          "roll_max": 0.01, "pitch_max": 0.01, "distance": 4.5, "walk_time": 30.0, "mean_speed": 0.15,
          "sensor_profile": "realistic", "estimator_pos_drift_m": 0.01, "estimator_pos_drift_pct": 0.2,
          "estimator_yaw_drift_deg": 0.3, "map_rmse_m": None, "contact_msgs_dropped": 0,
-         "mode": mode, "seed": seed, "wall_time": 10.0,
+         "mode": mode, "seed": seed, "wall": {"runner_time": 10.0, "host": "m1"},
          "settings": {"terrain": "/x/strips.yaml", "speed": 0.15, "distance": 4.5, "clock": "wall", "family": None}}
     r.update(kw)
     return r
@@ -55,13 +55,13 @@ class LaunchArgs(unittest.TestCase):
     def test_modes_with_the_deterministic_launch_args(self):
         declared = {"terrain", "blind", "clock", "planner_solver", "max_adjustment", "output"}
         self.assertEqual(experiment.launch_args("blind", "sim", declared), {"blind": "true", "clock": "sim"})
-        self.assertEqual(experiment.launch_args("optimised", "sim", declared),
-                         {"blind": "false", "clock": "sim", "planner_solver": "lbfgs", "max_adjustment": "0"})
+        # optimised: the planner's own solver and adjustment limit (planner.yaml)
+        self.assertEqual(experiment.launch_args("optimised", "sim", declared), {"blind": "false", "clock": "sim"})
         self.assertEqual(experiment.launch_args("optimised_lm", "wall", declared),
-                         {"blind": "false", "clock": "wall", "planner_solver": "lm", "max_adjustment": "0"})
+                         {"blind": "false", "clock": "wall", "planner_solver": "lm"})
         # the ablation: map heights and frozen targets (the optimised stack), the optimisation at its minimum
         self.assertEqual(experiment.launch_args("ablation", "sim", declared),
-                         {"blind": "false", "clock": "sim", "planner_solver": "lbfgs", "max_adjustment": "0.001"})
+                         {"blind": "false", "clock": "sim", "max_adjustment": "0.001"})
 
     def test_args_the_launch_file_lacks(self):
         declared = {"terrain", "blind", "output"}
@@ -130,7 +130,7 @@ class Merge(unittest.TestCase):
                 json.dump(r, f)
         # a run JSON of today's node alone (no runner keys): mode and seed come from its label
         legacy = {k: v for k, v in fake_run("ablation_seed3", "ablation", 3, slips=9).items()
-                  if k not in ("mode", "seed", "wall_time", "settings")}
+                  if k not in ("mode", "seed", "wall", "settings")}
         with open(os.path.join(self.b, "ablation_seed3.json"), "w") as f:
             json.dump(legacy, f)
         with open(os.path.join(self.b, "results.json"), "w") as f:  # not a run: ignored
@@ -174,7 +174,8 @@ class Merge(unittest.TestCase):
             experiment.main(["--merge", self.a, self.b, "--out", self.out])
 
     def test_a_stub_does_not_replace_a_result(self):
-        stub = {"label": "blind_seed1", "result": "wall timeout", "mode": "blind", "seed": 1, "wall_time": 600.0}
+        stub = {"label": "blind_seed1", "result": "wall timeout", "mode": "blind", "seed": 1,
+                "wall": {"runner_time": 600.0}}
         with open(os.path.join(self.b, "blind_seed1.json"), "w") as f:
             json.dump(stub, f)
         runs = experiment.collect([self.a, self.b])
