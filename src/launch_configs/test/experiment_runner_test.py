@@ -8,7 +8,8 @@
 - --print-commands: one self-contained command per run, each naming its mode and seed.
 - The merge, on synthetic run JSONs in two directories (two machines): the summary against sums and means
   computed here, a run twice with different results refused.
-- Two short runs of the whole stack (0.3 m on flat ground, blind, wall clock) with --jobs 2: both runs in
+- Two short runs of the whole stack (0.3 m on flat ground, blind; in the wall-clock mode, and in the
+  deterministic mode where walk_experiment.launch has it) with --jobs 2: both runs in
   the merged results.json with their summary, each run's recorded distance within one stride of the
   request, no contact message lost; the same per-run JSONs merged again from two directories give the same
   summary.
@@ -183,9 +184,19 @@ class Merge(unittest.TestCase):
 
 
 class TwoRunsOfTheStack(unittest.TestCase):
-    """experiment.py --jobs 2 on two short blind runs, then --merge of their JSONs from two directories."""
+    """experiment.py --jobs 2 on two short blind runs, then --merge of their JSONs from two directories; in
+    the wall-clock mode (the walk_experiment recorder) and, where walk_experiment.launch has it, the
+    deterministic mode."""
 
-    def test_jobs_and_merge(self):
+    def test_jobs_and_merge_wall_clock(self):
+        self.jobs_and_merge("wall")
+
+    def test_jobs_and_merge_sim_clock(self):
+        if "clock" not in experiment.declared_launch_args(experiment.launch_file()):
+            self.skipTest("walk_experiment.launch has no clock arg")
+        self.jobs_and_merge("sim")
+
+    def jobs_and_merge(self, clock):
         if not STACK:
             self.skipTest("--skip-stack")
         out = tempfile.mkdtemp(prefix="runner_test_stack_")
@@ -194,7 +205,7 @@ class TwoRunsOfTheStack(unittest.TestCase):
             distance = 0.3
             t0 = time.time()
             proc = subprocess.run([sys.executable, SCRIPT, "--terrain", flat, "--modes", "blind", "--seeds", "2",
-                                   "--distance", str(distance), "--clock", "wall", "--jobs", "2",
+                                   "--distance", str(distance), "--clock", clock, "--jobs", "2",
                                    "--sim-timeout", "30", "--wall-timeout", "100", "--out", out],
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=110)
             wall = time.time() - t0
@@ -215,7 +226,7 @@ class TwoRunsOfTheStack(unittest.TestCase):
                 self.assertAlmostEqual(r["distance"], distance, delta=experiment.STRIDE)
                 self.assertGreaterEqual(r["distance"], distance)
                 self.assertEqual(r["contact_msgs_dropped"], 0)
-                self.assertEqual(r["settings"]["clock"], "wall")
+                self.assertEqual(r["settings"]["clock"], clock)
             # the two ran at once: the invocation took clearly less than the runs one after the other
             walls = [r["wall_time"] for r in doc["runs"]]
             print(f"run wall times {walls}, invocation {wall:.1f} s")
