@@ -706,6 +706,10 @@ def main(argv=None):
         for run in runs:
             print(one_command(run, args))
         return 0
+    if args.clock == "wall" and args.jobs > 1 and any(m != "blind" for m in args.modes):
+        # measured: 10 seeds, 2 jobs on 2 cores: optimised 14 slips against 4 one at a time
+        print("[experiment] note: in the wall-clock mode, perception and the planner of runs side by side share the "
+              "cores and answer later in sim time: the perceptive results depend on --jobs", file=sys.stderr)
     print(f"[experiment] {len(runs)} runs, {args.jobs} at once, clock {args.clock}, out {args.out}", flush=True)
     t0 = time.time()
     paths = execute(runs, args)
