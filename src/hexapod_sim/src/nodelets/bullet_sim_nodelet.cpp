@@ -101,9 +101,9 @@ class BulletSimNodelet : public nodelet::Nodelet {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1000);
     low_state_pub_ = nh_.advertise<hexapod_msgs::LowState>("/low_state", 1000);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("/joint_states", 1000);
-    contact_pub_ = nh_.advertise<hexapod_msgs::FootContactArray>("/ground_truth/foot_contacts", 1000);
+    contact_pub_ = nh_.advertise<hexapod_msgs::FootContactArray>("/ground_truth/foot_contacts", 20000);
     imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/imu/data", 1000);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/ground_truth/odom", 500);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/ground_truth/odom", 5000);
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/points", 2);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/terrain_markers", 1, true);
     rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
