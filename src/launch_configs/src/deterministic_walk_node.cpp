@@ -18,6 +18,7 @@
 #include <hexapod_perception/ros/params.h>
 #include <hexapod_planner/ros/params.h>
 #include <hexapod_sim/ros/params.h>
+#include <launch_configs/ros/walk_params.h>
 #include <launch_configs/walk_run.h>
 
 #include <fstream>
@@ -82,21 +83,7 @@ int run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     sc.timeline = tl;
   }
 
-  launch_configs::WalkRunConfig wc;
-  wc.speed = readInRange(pnh, "speed", wc.speed, -0.5, 0.5, "m/s");
-  wc.lateral_speed = readInRange(pnh, "lateral_speed", wc.lateral_speed, -0.5, 0.5, "m/s");
-  wc.yaw_rate = readInRange(pnh, "yaw_rate", wc.yaw_rate, -1.5, 1.5, "rad/s");
-  wc.distance = readInRange(pnh, "distance", wc.distance, 0.0, 100.0, "m");
-  wc.walk_duration = readInRange(pnh, "walk_duration", wc.walk_duration, 0.0, 1000.0, "s");
-  wc.timeout = readInRange(pnh, "timeout", wc.timeout, 1.0, 3600.0, "s");
-  wc.stand_time = readInRange(pnh, "stand_time", wc.stand_time, 0.0, 60.0, "s");
-  wc.stop_time = readInRange(pnh, "stop_time", wc.stop_time, 0.0, 60.0, "s");
-  wc.map_every = readInRange(pnh, "map_every", wc.map_every, 1, 1000, "maps");
-  wc.map_options.footprint_half_x = readInRange(pnh, "map_footprint_half_x", 0.5, 0.05, 2.0, "m");
-  wc.map_options.footprint_half_y = readInRange(pnh, "map_footprint_half_y", 0.4, 0.05, 2.0, "m");
-  wc.map_options.edge_tolerance = readInRange(pnh, "map_edge_tolerance", 0.01, 0.001, 0.2, "m");
-  wc.map_options.edge_threshold = readInRange(pnh, "map_edge_threshold", 0.06, 0.005, 1.0, "m");
-  wc.label = read<std::string>(pnh, "label", "");
+  launch_configs::WalkRunConfig wc = launch_configs::ros_layer::loadWalkRunConfig(pnh);
   wc.terrain_path = sim.terrain_path;
   wc.sensor_profile = sim.sensors.name;
   const std::string output = read<std::string>(pnh, "output", "walk_experiment.json");

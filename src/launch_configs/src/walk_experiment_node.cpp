@@ -31,6 +31,7 @@
 #include <hexapod_sim/terrain.h>
 #include <hexapod_sim/walk_metrics.h>
 #include <launch_configs/estimation_metrics.h>
+#include <launch_configs/ros/walk_params.h>
 #include <launch_configs/run_report.h>
 #include <nav_msgs/Odometry.h>
 #include <nlohmann/json.hpp>
@@ -54,29 +55,26 @@ using hexapod_description::ros_params::readInRange;
 class WalkExperiment {
  public:
   explicit WalkExperiment(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
-    speed_ = readInRange(pnh, "speed", 0.15, -0.5, 0.5, "m/s");
-    lateral_ = readInRange(pnh, "lateral_speed", 0.0, -0.5, 0.5, "m/s");
-    yaw_rate_ = readInRange(pnh, "yaw_rate", 0.0, -1.5, 1.5, "rad/s");
-    distance_ = readInRange(pnh, "distance", 2.0, 0.0, 100.0, "m");
-    duration_ = readInRange(pnh, "walk_duration", 0.0, 0.0, 1000.0, "s");  // > 0: walk this long instead of a distance
-    timeout_ = readInRange(pnh, "timeout", 90.0, 1.0, 3600.0, "s");
-    stand_time_ = readInRange(pnh, "stand_time", 2.0, 0.0, 60.0, "s");
-    stop_time_ = readInRange(pnh, "stop_time", 1.0, 0.0, 60.0, "s");
+    const launch_configs::WalkRunConfig wc = launch_configs::ros_layer::loadWalkRunConfig(pnh);
+    speed_ = wc.speed;
+    lateral_ = wc.lateral_speed;
+    yaw_rate_ = wc.yaw_rate;
+    distance_ = wc.distance;
+    duration_ = wc.walk_duration;
+    timeout_ = wc.timeout;
+    stand_time_ = wc.stand_time;
+    stop_time_ = wc.stop_time;
     cmd_period_ = readInRange(pnh, "cmd_period", 0.02, 0.001, 0.2, "s");  // /cmd_vel repeat, sim time
     output_ = read<std::string>(pnh, "output", "walk_experiment.json");
     // the simulator's sensors/profile as launched (recorded only; "unknown" when the launch does not say)
     sensor_profile_ = hexapod_description::ros_params::readChoice(pnh, "sensor_profile", "unknown",
                                                                   {"realistic", "ideal", "unknown"});
     pairer_ = launch_configs::StampPairer(readInRange(pnh, "pair_tolerance", 0.005, 0.0, 0.1, "s"));  // estimate ~ truth
-    map_every_ = readInRange(pnh, "map_every", 5, 1, 1000, "maps");   // compare every n-th elevation map
-    map_options_.footprint_half_x = readInRange(pnh, "map_footprint_half_x", 0.5, 0.05, 2.0, "m");
-    map_options_.footprint_half_y = readInRange(pnh, "map_footprint_half_y", 0.4, 0.05, 2.0, "m");
-    map_options_.edge_tolerance = readInRange(pnh, "map_edge_tolerance", 0.01, 0.001, 0.2, "m");
-    map_options_.edge_threshold = readInRange(pnh, "map_edge_threshold", 0.06, 0.005, 1.0, "m");
-    // queue lengths of the truth streams, in messages: at 1 kHz of contacts, 20000 is 20 s of sim time
+    map_every_ = wc.map_every;
+    map_options_ = wc.map_options;
     const int contacts_queue = readInRange(pnh, "contacts_queue", 20000, 100, 1000000, "messages");
     const int odom_queue = readInRange(pnh, "odom_queue", 5000, 100, 1000000, "messages");
-    label_ = read<std::string>(pnh, "label", "");
+    label_ = wc.label;
     const std::string terrain_path = read<std::string>(pnh, "terrain", "");
     if (!terrain_path.empty()) terrain_ = std::make_unique<hexapod_sim::Terrain>(hexapod_sim::loadTerrainFile(terrain_path));
     terrain_path_ = terrain_path;
