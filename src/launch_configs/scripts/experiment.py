@@ -306,8 +306,24 @@ def suite_paper(args):
     return [(None, terrain)]
 
 
+def families(names):
+    """(family, file) pairs from hexapod_sim/config/terrains/families (docs/terrain_format.md)."""
+    def suite(args):
+        d = os.path.join(share_dir("hexapod_sim"), "config", "terrains")
+        return [(n, os.path.join(d, "strips.yaml") if n == "strips" else os.path.join(d, "families", n + ".yaml"))
+                for n in names]
+    return suite
+
+
 # --suite: name -> the (family, terrain file) pairs it runs; every pair runs every mode and seed
-SUITES = {"paper": suite_paper}
+SUITES = {
+    "paper": suite_paper,
+    # the terrain families at a moderate setting, and at the hard end of each family's parameter
+    "families": families(["strips", "strips_tall_0.12", "stairs_0.08", "stones_0.08", "blocks_0.06", "slope_10",
+                          "course"]),
+    "full": families(["strips", "strips_tall_0.15", "stairs_0.12", "stones_0.12", "blocks_0.10", "slope_15",
+                      "course_hard"]),
+}
 
 
 def run_list(args):
