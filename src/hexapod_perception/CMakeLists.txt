@@ -10,7 +10,8 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
-  diagnostic_updater std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
+  diagnostic_updater std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
+  topic_tools tf2_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
@@ -82,3 +83,13 @@ target_include_directories(${PROJECT_NAME}_bench BEFORE PRIVATE include test ${c
 target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
 add_dependencies(${PROJECT_NAME}_bench ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# make bench-anchors (src/launch_configs/scripts/bench_anchors.sh): the recorded walk played to one
+# pipeline over ROS (ours or elevation_mapping); the simulator renders the clouds and the truth.
+find_package(hexapod_sim REQUIRED)
+add_executable(${PROJECT_NAME}_anchors bench/anchors_player.cpp)
+target_include_directories(${PROJECT_NAME}_anchors BEFORE PRIVATE ${hexapod_sim_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_anchors ${hexapod_sim_LIBRARIES} ${catkin_LIBRARIES} Threads::Threads)
+add_dependencies(${PROJECT_NAME}_anchors ${catkin_EXPORTED_TARGETS})
+install(TARGETS ${PROJECT_NAME}_anchors RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES bench/elevation_mapping_hexapod.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)

@@ -29,9 +29,12 @@
   <depend>eigen</depend>
   <depend>octomap</depend>
   <depend>libpcl-all-dev</depend>
+  <!-- hexapod_perception_anchors (make bench-anchors): the simulator renders the clouds and the truth -->
+  <build_depend>hexapod_sim</build_depend>
+  <build_depend>topic_tools</build_depend>
+  <build_depend>tf2_msgs</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>hexapod_sim</test_depend>
   <test_depend>robot_state_publisher</test_depend>
 
   <export>

@@ -104,6 +104,7 @@ struct Pipeline {
 
 struct StageTimes {
   std::vector<double> unpack, filter, insert, crop, grid, total, cpu;
+  std::vector<double> hits, free, skipped, steps, hits_skipped;  ///< InsertStats per cloud
 };
 /// CPU time of the calling thread [ms] (separates the work from waiting for a core on a shared machine).
 double threadCpuMs() {
@@ -135,6 +136,11 @@ double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainM
   st.grid.push_back(ms(t2, t3));
   st.total.push_back(ms(t0, t3));
   st.cpu.push_back(threadCpuMs() - c0);
+  st.hits.push_back(static_cast<double>(fs.insert.occupied_voxels));
+  st.free.push_back(static_cast<double>(fs.insert.free_voxels));
+  st.skipped.push_back(static_cast<double>(fs.insert.free_skipped));
+  st.steps.push_back(static_cast<double>(fs.insert.ray_steps));
+  st.hits_skipped.push_back(static_cast<double>(fs.insert.hits_skipped));
   if (points_out) *points_out = fs.counts.output;
   return ms(t0, t3) + (msg_e.empty() && msg_d.empty() ? 1.0 : 0.0);
 }
@@ -259,6 +265,8 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
               quantile(st.insert, 0.5), quantile(st.insert, 0.95), quantile(st.crop, 1.0), quantile(st.grid, 0.5),
               quantile(st.total, 0.95), quantile(st.cpu, 0.5), quantile(st.cpu, 0.95), map.tree().size(),
               map.memoryBytes() / 1e6);
+  std::printf("# %s: per cloud (median) %.0f hit voxels (%.0f clamped occupied: tree skipped), %.0f free voxels of which %.0f skipped (clamped free), %.0f ray steps\n",
+              size, quantile(st.hits, 0.5), quantile(st.hits_skipped, 0.5), quantile(st.free, 0.5), quantile(st.skipped, 0.5), quantile(st.steps, 0.5));
   const std::size_t worst = static_cast<std::size_t>(std::max_element(latency.begin(), latency.end()) - latency.begin());
   std::printf("# %s: max latency %.1f ms at processed cloud %zu (total %.1f ms, insert %.1f ms); drops at releases:",
               size, latency[worst], worst, st.total[worst], st.insert[worst]);

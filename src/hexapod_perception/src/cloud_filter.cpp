@@ -5,10 +5,6 @@
 #include <limits>
 #include <vector>
 
-#include <pcl/common/transforms.h>
-#include <pcl/filters/crop_box.h>
-#include <pcl/filters/filter.h>
-#include <pcl/filters/passthrough.h>
 #include <pcl/filters/voxel_grid.h>
 
 namespace hexapod_perception {
@@ -23,11 +19,7 @@ void CloudFilterConfig::validate() const {
 }
 
 CloudFilter::CloudFilter(const CloudFilterConfig& config)
-    : config_(config),
-      finite_(new Cloud),
-      ranged_(new Cloud),
-      transformed_(new Cloud),
-      cropped_(new Cloud) {
+    : config_(config), transformed_(new Cloud) {
   config_.validate();
 }
 
@@ -37,63 +29,69 @@ FilterCounts CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& map_T_
   counts.input = in.size();
   out.clear();
   if (in.empty()) return counts;
-
-  // NaN removal (depth cameras mark invalid pixels with NaN).
-  std::vector<int> kept;
-  pcl::removeNaNFromPointCloud(in, *finite_, kept);
-  counts.finite = finite_->size();
-  if (finite_->empty()) return counts;
-
-  // Depth limits along the optical axis; PassThrough also drops any remaining non-finite z.
-  pcl::PassThrough<pcl::PointXYZ> pass;
-  pass.setInputCloud(finite_);
-  pass.setFilterFieldName("z");
-  pass.setFilterLimits(static_cast<float>(config_.min_depth), static_cast<float>(config_.max_depth));
-  pass.filter(*ranged_);
-  counts.in_range = ranged_->size();
-  if (ranged_->empty()) return counts;
-
-  // Map region (x, y around the robot) and height band (z), tested in the map frame: CropBox
-  // applies map_T_sensor to each point before the box test, so only the kept points are copied.
-  pcl::CropBox<pcl::PointXYZ> crop;
-  crop.setInputCloud(ranged_);
-  crop.setTransform(Eigen::Affine3f(map_T_sensor.matrix()));
-  crop.setMin(Eigen::Vector4f(region.min.x(), region.min.y(), region.min.z(), 1.f));
-  crop.setMax(Eigen::Vector4f(region.max.x(), region.max.y(), region.max.z(), 1.f));
-  crop.filter(*cropped_);
-  counts.in_region = cropped_->size();
-  if (cropped_->empty()) return counts;
   Cloud& target = config_.voxel_size > 0.0 ? *transformed_ : out;
-  pcl::transformPointCloud(*cropped_, target, map_T_sensor.matrix());
+  target.points.resize(in.size());
 
-  if (!self_.empty()) {
-    // Self-filter: drop points on the robot's legs (in place; an AABB test first, so the ground
-    // points away from the legs cost two comparisons).
-    Eigen::Vector3f lo = self_[0].a, hi = self_[0].a;
+  // The stages of PCL's removeNaNFromPointCloud, PassThrough (z in [min_depth, max_depth]), CropBox
+  // (map_T_sensor applied, box inclusive) and transformPointCloud in one pass over the points:
+  // nothing is copied between stages and the transform is computed once per kept point.
+  const Eigen::Matrix4f m = map_T_sensor.matrix();
+  const float zmin = static_cast<float>(config_.min_depth), zmax = static_cast<float>(config_.max_depth);
+  const float bx0 = region.min.x(), by0 = region.min.y(), bz0 = region.min.z();
+  const float bx1 = region.max.x(), by1 = region.max.y(), bz1 = region.max.z();
+  // Self-filter: an AABB of the capsules first, so the points away from the legs cost six comparisons.
+  Eigen::Vector3f lo = Eigen::Vector3f::Zero(), hi = Eigen::Vector3f::Zero();
+  const bool self = !self_.empty();
+  if (self) {
+    lo = self_[0].a;
+    hi = self_[0].a;
     for (const SelfCapsule& c : self_) {
       const Eigen::Vector3f r = Eigen::Vector3f::Constant(c.radius);
       lo = lo.cwiseMin(c.a - r).cwiseMin(c.b - r);
       hi = hi.cwiseMax(c.a + r).cwiseMax(c.b + r);
     }
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < target.size(); ++i) {
-      const Eigen::Vector3f p = target.points[i].getVector3fMap();
-      bool inside = false;
-      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
-        for (const SelfCapsule& c : self_)
-          if (c.contains(p)) {
-            inside = true;
-            break;
-          }
-      if (!inside) target.points[k++] = target.points[i];
-    }
-    counts.self = target.size() - k;
-    target.points.resize(k);
-    target.width = static_cast<std::uint32_t>(k);
-    target.height = 1;
   }
+  std::size_t finite = 0, in_range = 0, in_region = 0, removed = 0, k = 0;
+  pcl::PointXYZ* dst = target.points.data();
+  for (const pcl::PointXYZ& p : in.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    ++finite;
+    if (p.z < zmin || p.z > zmax) continue;
+    ++in_range;
+    const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
+    const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
+    const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
+    if (x < bx0 || y < by0 || z < bz0 || x > bx1 || y > by1 || z > bz1) continue;
+    ++in_region;
+    if (self && x >= lo.x() && y >= lo.y() && z >= lo.z() && x <= hi.x() && y <= hi.y() && z <= hi.z()) {
+      const Eigen::Vector3f q(x, y, z);
+      bool inside = false;
+      for (const SelfCapsule& c : self_)
+        if (c.contains(q)) {
+          inside = true;
+          break;
+        }
+      if (inside) {
+        ++removed;
+        continue;
+      }
+    }
+    dst[k].x = x;
+    dst[k].y = y;
+    dst[k].z = z;
+    dst[k].data[3] = 1.0f;
+    ++k;
+  }
+  target.points.resize(k);
+  target.width = static_cast<std::uint32_t>(k);
+  target.height = 1;
+  target.is_dense = true;
+  counts.finite = finite;
+  counts.in_range = in_range;
+  counts.in_region = in_region;
+  counts.self = removed;
 
-  if (config_.voxel_size > 0.0) {
+  if (config_.voxel_size > 0.0 && k > 0) {
     // One centroid per voxel of the map grid: VoxelGrid indexes floor(p / leaf) in absolute map
     // coordinates, the same lattice as the OctoMap keys when leaf == map resolution.
     pcl::VoxelGrid<pcl::PointXYZ> voxel;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace hexapod_perception {
@@ -57,8 +58,27 @@ void TerrainMapConfig::validate() const {
 // ------------------------------------------------------------------------------------------------
 // ColumnIndex
 
+ColumnIndex::ColumnIndex() : slots_(256u * 256u) {}
+
+std::vector<ColumnCell>& ColumnIndex::cellsFor(std::uint16_t kx, std::uint16_t ky) {
+  const std::uint32_t key = columnKey(kx, ky);
+  Slot& s = slots_[slotIndex(kx, ky)];
+  if (s.key == key && !s.cells.empty()) return s.cells;
+  if (!overflow_.empty()) {
+    auto it = overflow_.find(key);
+    if (it != overflow_.end()) return it->second;
+  }
+  if (s.cells.empty()) {
+    // Free slot: the column goes here (the caller adds a cell right away).
+    s.key = key;
+    ++used_;
+    return s.cells;
+  }
+  return overflow_[key];
+}
+
 void ColumnIndex::upsert(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z, float gain) {
-  auto& col = columns_[columnKey(kx, ky)];
+  auto& col = cellsFor(kx, ky);
   for (auto& c : col)
     if (c.kz == kz) {
       c.z += gain * (z - c.z);
@@ -68,52 +88,90 @@ void ColumnIndex::upsert(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, f
 }
 
 void ColumnIndex::insertIfAbsent(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z) {
-  auto& col = columns_[columnKey(kx, ky)];
+  auto& col = cellsFor(kx, ky);
   for (const auto& c : col)
     if (c.kz == kz) return;
   col.push_back({kz, z});
 }
 
-void ColumnIndex::remove(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz) {
-  auto it = columns_.find(columnKey(kx, ky));
-  if (it == columns_.end()) return;
-  auto& col = it->second;
+namespace {
+/// Removes kz from col; true if it was there.
+bool eraseCell(std::vector<ColumnCell>& col, std::uint16_t kz) {
   for (std::size_t i = 0; i < col.size(); ++i)
     if (col[i].kz == kz) {
       col[i] = col.back();
       col.pop_back();
-      break;
+      return true;
     }
-  if (col.empty()) columns_.erase(it);
+  return false;
 }
+}  // namespace
 
-const std::vector<ColumnCell>* ColumnIndex::column(std::uint16_t kx, std::uint16_t ky) const {
-  auto it = columns_.find(columnKey(kx, ky));
-  return it == columns_.end() ? nullptr : &it->second;
+void ColumnIndex::remove(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz) {
+  const std::uint32_t key = columnKey(kx, ky);
+  Slot& s = slots_[slotIndex(kx, ky)];
+  if (s.key == key && !s.cells.empty()) {
+    if (eraseCell(s.cells, kz) && s.cells.empty()) --used_;
+    return;
+  }
+  if (overflow_.empty()) return;
+  auto it = overflow_.find(key);
+  if (it == overflow_.end()) return;
+  eraseCell(it->second, kz);
+  if (it->second.empty()) overflow_.erase(it);
 }
 
 void ColumnIndex::cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min,
                          std::uint16_t ky_max) {
-  for (auto it = columns_.begin(); it != columns_.end();) {
-    const std::uint16_t kx = static_cast<std::uint16_t>(it->first >> 16);
-    const std::uint16_t ky = static_cast<std::uint16_t>(it->first & 0xffff);
-    if (kx < kx_min || kx > kx_max || ky < ky_min || ky > ky_max)
-      it = columns_.erase(it);
+  auto outside = [&](std::uint32_t key) {
+    const std::uint16_t kx = static_cast<std::uint16_t>(key >> 16);
+    const std::uint16_t ky = static_cast<std::uint16_t>(key & 0xffff);
+    return kx < kx_min || kx > kx_max || ky < ky_min || ky > ky_max;
+  };
+  for (Slot& s : slots_)
+    if (!s.cells.empty() && outside(s.key)) {
+      s.cells.clear();
+      --used_;
+    }
+  for (auto it = overflow_.begin(); it != overflow_.end();) {
+    if (outside(it->first))
+      it = overflow_.erase(it);
     else
       ++it;
   }
+  // An overflow column whose slot is free again moves into it (keeps look-ups one array access).
+  for (auto it = overflow_.begin(); it != overflow_.end();) {
+    Slot& s = slots_[slotIndex(static_cast<std::uint16_t>(it->first >> 16), static_cast<std::uint16_t>(it->first & 0xffff))];
+    if (s.cells.empty()) {
+      s.key = it->first;
+      s.cells.swap(it->second);
+      ++used_;
+      it = overflow_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void ColumnIndex::clear() {
+  for (Slot& s : slots_) s.cells.clear();
+  used_ = 0;
+  overflow_.clear();
 }
 
 std::size_t ColumnIndex::numCells() const {
   std::size_t n = 0;
-  for (const auto& kv : columns_) n += kv.second.size();
+  for (const Slot& s : slots_) n += s.cells.size();
+  for (const auto& kv : overflow_) n += kv.second.size();
   return n;
 }
 
 std::size_t ColumnIndex::memoryBytes() const {
-  // Hash node (key, vector header, next pointer, cached hash) + bucket pointer + cells.
-  std::size_t bytes = columns_.bucket_count() * sizeof(void*);
-  for (const auto& kv : columns_)
+  // Slot table + each slot's cells + the overflow's hash nodes (key, vector header, next pointer,
+  // cached hash) and bucket pointers.
+  std::size_t bytes = slots_.capacity() * sizeof(Slot) + overflow_.bucket_count() * sizeof(void*);
+  for (const Slot& s : slots_) bytes += s.cells.capacity() * sizeof(ColumnCell);
+  for (const auto& kv : overflow_)
     bytes += sizeof(kv) + 2 * sizeof(void*) + kv.second.capacity() * sizeof(ColumnCell);
   return bytes;
 }
@@ -239,6 +297,7 @@ std::size_t BoundedOcTree::cropRecurs(octomap::OcTreeNode* node, unsigned depth,
 
 TerrainMap::TerrainMap(const TerrainMapConfig& config) : config_(config), tree_(config.resolution) {
   config_.validate();
+  clearFreeCache();
   tree_.setProbHit(config_.prob_hit);
   tree_.setProbMiss(config_.prob_miss);
   tree_.setClampingThresMin(config_.clamp_min);
@@ -276,7 +335,38 @@ InsertStats TerrainMap::insert(const Cloud& points, const Eigen::Vector3f& senso
 }
 
 void TerrainMap::clearFreeCache() {
-  if (!free_bits_.empty()) std::fill(free_bits_.begin(), free_bits_.end(), 0u);
+  // Lazily: every slab is claimed again (and so cleared) before its next use.
+  own_x_.fill(kNoOwner);
+  own_y_.fill(kNoOwner);
+  own_z_.fill(kNoOwner);
+}
+
+void TerrainMap::claimSlabs(const octomap::OcTreeKey& k) {
+  const unsigned i = k[0] & 255u, j = k[1] & 255u, m = k[2] & 127u;
+  if (own_x_[i] != k[0]) {
+    // x-slab i: bits (i, *, *), 512 consecutive words.
+    std::fill_n(free_bits_.begin() + (static_cast<std::ptrdiff_t>(i) << 9), 512, 0u);
+    std::fill_n(occ_bits_.begin() + (static_cast<std::ptrdiff_t>(i) << 9), 512, 0u);
+    own_x_[i] = k[0];
+  }
+  if (own_y_[j] != k[1]) {
+    // y-slab j: bits (*, j, *), two words per x.
+    for (std::size_t x = 0; x < 256; ++x) {
+      const std::size_t w = (x << 9) | (static_cast<std::size_t>(j) << 1);
+      free_bits_[w] = free_bits_[w + 1] = 0u;
+      occ_bits_[w] = occ_bits_[w + 1] = 0u;
+    }
+    own_y_[j] = k[1];
+  }
+  if (own_z_[m] != k[2]) {
+    // z-slab m: bit m of every (x, y) (rare: the height band moves with the robot's z).
+    const std::uint64_t keep = ~(std::uint64_t{1} << (m & 63u));
+    for (std::size_t w = (m >> 6); w < kFreeBitWords; w += 2) {
+      free_bits_[w] &= keep;
+      occ_bits_[w] &= keep;
+    }
+    own_z_[m] = k[2];
+  }
 }
 
 bool TerrainMap::cropDue(const Eigen::Vector3f& robot) const {
@@ -297,7 +387,13 @@ std::size_t TerrainMap::crop(const Eigen::Vector3f& robot) {
   const std::uint16_t ky0 = key(box.min.y()), ky1 = key(box.max.y());
   const std::size_t deleted = tree_.cropXY(kx0, kx1, ky0, ky1);
   columns_.cropXY(kx0, kx1, ky0, ky1);
-  clearFreeCache();  // deleted leaves would alias with new keys
+  // The bits of deleted leaves must go: the x- and y-slabs owned by keys outside the kept box are
+  // released (cleared when next claimed). Inside the box the crop deletes nothing, and pruning
+  // merges only equal leaves, so what the bits say stays true there.
+  for (std::size_t i = 0; i < 256; ++i) {
+    if (own_x_[i] != kNoOwner && (own_x_[i] < kx0 || own_x_[i] > kx1)) own_x_[i] = kNoOwner;
+    if (own_y_[i] != kNoOwner && (own_y_[i] < ky0 || own_y_[i] > ky1)) own_y_[i] = kNoOwner;
+  }
   if (config_.prune_on_crop) tree_.prune();
   last_crop_center_ = robot;
   cropped_once_ = true;
@@ -317,7 +413,7 @@ std::size_t TerrainMap::memoryBytes() const {
   return tree_.memoryUsage() + columns_.memoryBytes() +
          stamp_.capacity() + slot_.capacity() * sizeof(std::uint32_t) +
          hits_.capacity() * sizeof(Hit) + end_keys_.capacity() * sizeof(octomap::OcTreeKey) +
-         free_bits_.capacity() * sizeof(std::uint64_t);
+         (free_bits_.capacity() + occ_bits_.capacity()) * sizeof(std::uint64_t);
 }
 
 void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_origin, const Box3& box,
@@ -408,6 +504,7 @@ void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_or
     const int merge_stop = config_.merge_stop_voxels;
     Eigen::Vector3d s;
     const std::size_t stride = static_cast<std::size_t>(config_.carve_interleave);
+    const unsigned extent[3] = {static_cast<unsigned>(nx), static_cast<unsigned>(ny), static_cast<unsigned>(nz)};
     for (std::size_t r = insertions_ % stride; r < hits_.size(); r += stride) {
       const Hit& h = hits_[r];
       // One ray per distinct end voxel, to the mean of its points (discretised insertion).
@@ -444,14 +541,19 @@ void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_or
       const int max_steps = std::abs(target[0] - cell[0]) + std::abs(target[1] - cell[1]) +
                             std::abs(target[2] - cell[2]);
       int merged = 0;
+      // The cell's index in the stamp grid moves with the cell (no multiplication per step).
+      std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(index(cell[0], cell[1], cell[2]));
+      const std::ptrdiff_t didx[3] = {step[0] * static_cast<std::ptrdiff_t>(ny * nz),
+                                      step[1] * static_cast<std::ptrdiff_t>(nz), step[2]};
       for (int n = 0; n < max_steps; ++n) {
         const int a = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
         if (t_max[a] > 1.0) break;
         cell[a] += step[a];
         t_max[a] += t_delta[a];
-        if (cell[a] < 0 || cell[a] >= static_cast<int>(a == 0 ? nx : a == 1 ? ny : nz)) break;
+        if (static_cast<unsigned>(cell[a]) >= extent[a]) break;  // also catches cell < 0
+        idx += didx[a];
         ++steps;
-        std::uint8_t& st = stamp_[index(cell[0], cell[1], cell[2])];
+        std::uint8_t& st = stamp_[static_cast<std::size_t>(idx)];
         if (st != 0) {
           if (merge_stop > 0 && ++merged >= merge_stop) break;
         } else {
@@ -467,24 +569,18 @@ void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_or
 
   // 4. Write into the tree in x-y-z order through the cached path; mirror occupancy transitions.
   const float gain = static_cast<float>(config_.height_gain);
-  // The cache is indexed by key modulo its extent (256 x 256 x 128 voxels): it is forgotten
-  // whenever the kept box moved more than crop_distance in x-y or 0.5 m in z from where it was last
-  // cleared, so the keys alive in it span at most 2 (keep_half_size + crop_distance) / res + 1 cells
-  // in x-y and (band + 1 m) / res + 1 in z; usable only if that fits (true for the defaults: 176, 86).
-  const double res_cells_xy = 2.0 * (config_.keep_half_size + config_.crop_distance) / res + 2.0;
-  const double res_cells_z = (config_.band_max - config_.band_min + 1.0) / res + 2.0;
-  const bool use_cache = config_.free_cache && res_cells_xy <= 256.0 && res_cells_z <= 128.0;
+  // The caches are indexed by key modulo 256 x 256 x 128; each x-, y- and z-slab of that index
+  // belongs to one key value at a time (own_x_/own_y_/own_z_) and is cleared when another key value
+  // claims it, so a bit is only ever read for the key that set it (exact for any box size; a box
+  // wider than 256 cells only makes slabs change hands more often).
+  const bool use_cache = config_.free_cache;
   const float clamp_min_log = tree_.getClampingThresMinLog();
   if (use_cache) {
     if (free_bits_.empty()) free_bits_.assign(kFreeBitWords, 0u);
-    const Eigen::Vector3f centre = 0.5f * (box.min + box.max);
-    if ((centre.head<2>() - free_bits_centre_.head<2>()).norm() > static_cast<float>(config_.crop_distance) ||
-        std::abs(centre.z() - free_bits_centre_.z()) > 0.5f) {
-      clearFreeCache();
-      free_bits_centre_ = centre;
-    }
+    if (occ_bits_.empty()) occ_bits_.assign(kFreeBitWords, 0u);
   }
-  std::size_t skipped = 0;
+  const float clamp_max_log = tree_.getClampingThresMaxLog();
+  std::size_t skipped = 0, hits_skipped = 0;
   BoundedOcTree::PathCache cache;
   bool was = false, is = false;
   std::size_t remaining = free_cells + hits_.size();
@@ -492,27 +588,48 @@ void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_or
     for (unsigned y = 0; y < ny && remaining > 0; ++y) {
       const std::size_t row = index(x, y, 0);
       for (unsigned z = 0; z < nz; ++z) {
+        if (z + 8 <= nz) {
+          std::uint64_t eight;
+          std::memcpy(&eight, &stamp_[row + z], 8);
+          if (eight == 0) {  // most cells are untouched: skip them 8 at a time
+            z += 7;
+            continue;
+          }
+        }
         const std::uint8_t st = stamp_[row + z];
         if (st == 0) continue;
         --remaining;
         const octomap::OcTreeKey k(static_cast<std::uint16_t>(lo[0] + x),
                                    static_cast<std::uint16_t>(lo[1] + y),
                                    static_cast<std::uint16_t>(lo[2] + z));
+        const std::size_t bit = freeBitIndex(k);
+        if (use_cache) claimSlabs(k);
         if (st == kFree) {
-          if (use_cache && freeBit(k)) {
+          if (use_cache && testBit(free_bits_, bit)) {
             ++skipped;  // leaf already clamped free: the miss would not change it
             continue;
           }
           float l = 0.f;
           tree_.updateCached(k, miss_log_, cache, was, is, &l);
           if (was && !is) columns_.remove(k[0], k[1], k[2]);
-          if (use_cache && l <= clamp_min_log) setFreeBit(k);
+          if (use_cache) {
+            clearBit(occ_bits_, bit);
+            if (l <= clamp_min_log) setBit(free_bits_, bit);
+          }
         } else {
-          if (use_cache) clearFreeBit(k);
-          tree_.updateCached(k, hit_log_, cache, was, is);
+          const Hit& h = hits_[slot_[row + z]];
+          const float zm = h.sum.z() / static_cast<float>(h.n);
+          if (use_cache && testBit(occ_bits_, bit)) {
+            // Leaf already clamped occupied: the hit would not change the tree, only the height.
+            columns_.upsert(k[0], k[1], k[2], zm, gain);
+            ++hits_skipped;
+            continue;
+          }
+          float l = 0.f;
+          if (use_cache) clearBit(free_bits_, bit);
+          tree_.updateCached(k, hit_log_, cache, was, is, &l);
+          if (use_cache && l >= clamp_max_log) setBit(occ_bits_, bit);
           if (is) {
-            const Hit& h = hits_[slot_[row + z]];
-            const float zm = h.sum.z() / static_cast<float>(h.n);
             if (was)
               columns_.upsert(k[0], k[1], k[2], zm, gain);
             else
@@ -522,6 +639,7 @@ void TerrainMap::integrate(const Cloud& points, const Eigen::Vector3f& sensor_or
       }
     }
   stats.free_skipped = skipped;
+  stats.hits_skipped = hits_skipped;
 }
 
 }  // namespace hexapod_perception

@@ -14,6 +14,7 @@
 #include "hexapod_perception/elevation_grid.h"
 #include "hexapod_perception/elevation_mapper.h"
 #include "support/octomap_insertion.h"
+#include "support/pcl_filter_chain.h"
 #include "support/synthetic_depth_camera.h"
 
 using namespace hexapod_perception;
@@ -274,6 +275,62 @@ TEST(CloudFilter, SelfFilterRemovesPointsOnTheLegsOnly) {
   filter.setSelfCapsules({});
   EXPECT_EQ(filter.apply(in, Eigen::Isometry3f::Identity(), region, out).self, 0u);
   EXPECT_EQ(out.size(), in.size());
+}
+
+// The one-pass filter against the PCL chain it replaces (test/support/pcl_filter_chain.h): the same
+// points kept, in the same order, at the same coordinates (to float rounding of the transform), and
+// the same counts per stage, on a rendered cloud with NaN, out-of-range, out-of-box and leg points.
+TEST(CloudFilter, OnePassMatchesThePclChain) {
+  CloudFilterConfig fc;
+  CloudFilter filter(fc);
+  // Two "legs" standing on the floor in the camera's view.
+  const std::vector<SelfCapsule> legs = {{Eigen::Vector3f(0.6f, 0.1f, 0.15f), Eigen::Vector3f(0.65f, 0.15f, 0.0f), 0.04f},
+                                         {Eigen::Vector3f(0.7f, -0.1f, 0.15f), Eigen::Vector3f(0.75f, -0.2f, 0.0f), 0.04f}};
+  filter.setSelfCapsules(legs);
+  const Scene scene = test::stripsScene();
+  CameraModel model;
+  model.max_range = 5.0;
+  const Eigen::Isometry3d cam = test::robotCameraPose(kBase, 0.0);
+  Cloud in = test::render(scene, model, cam);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 4.0f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int k = 0; k < 3000; ++k) {
+    in.push_back(pcl::PointXYZ(u(rng), u(rng), u(rng)));
+    if (k % 10 == 0) in.push_back(pcl::PointXYZ(nan, 0.f, 1.f));
+    if (k % 10 == 1) in.push_back(pcl::PointXYZ(0.f, std::numeric_limits<float>::infinity(), 1.f));
+  }
+  in.width = static_cast<std::uint32_t>(in.size());
+  in.height = 1;
+  TerrainMap map(TerrainMapConfig{});
+  const Box3 region = map.keepBox(kBase.cast<float>());
+  Cloud a, b;
+  FilterCounts ca, cb;
+  ca = filter.apply(in, cam.cast<float>(), region, a);
+  test::pclFilterChain(fc, legs, in, cam.cast<float>(), region, b, cb);
+  EXPECT_EQ(ca.input, cb.input);
+  EXPECT_EQ(ca.finite, cb.finite);
+  EXPECT_EQ(ca.in_range, cb.in_range);
+  EXPECT_EQ(ca.output, cb.output);
+  EXPECT_GT(cb.self, 50u) << "no leg point in the cloud: the test would not test the self-filter";
+  EXPECT_LT(cb.in_region, cb.in_range) << "nothing outside the box: the test would not test the crop";
+  // A point within float rounding of the box border may fall on the other side in one of the two.
+  EXPECT_NEAR(static_cast<double>(ca.in_region), static_cast<double>(cb.in_region), 2.0);
+  EXPECT_NEAR(static_cast<double>(ca.self), static_cast<double>(cb.self), 2.0);
+  ASSERT_NEAR(static_cast<double>(a.size()), static_cast<double>(b.size()), 4.0);
+  std::size_t j = 0, matched = 0;
+  for (std::size_t i = 0; i < a.size() && j < b.size(); ++i) {
+    // Walk both in order; skip a border point present in only one of them.
+    while (j < b.size() && (a[i].getVector3fMap() - b[j].getVector3fMap()).norm() > 1e-5f &&
+           (j + 1 < b.size()) && (a[i].getVector3fMap() - b[j + 1].getVector3fMap()).norm() <= 1e-5f)
+      ++j;
+    if ((a[i].getVector3fMap() - b[j].getVector3fMap()).norm() <= 1e-5f) {
+      ++matched;
+      ++j;
+    }
+  }
+  EXPECT_GE(matched + 4, b.size());
+  EXPECT_GT(b.size(), 10000u);
 }
 
 TEST(ElevationGrid, MovingWindowKeepsWorldCellsConsistent) {

@@ -4,7 +4,10 @@
 ///        sampled"): NaN removal, depth-range limit, transform into the map frame, crop to the map
 ///        region and height band around the robot, removal of the robot's own legs (self-filter,
 ///        capsules in the map frame), voxel down-sampling at the map resolution.
-///        Every stage but the self-filter is a PCL filter; this class orders them and reuses the buffers.
+///        The stages up to the self-filter run in one pass over the points (the semantics of PCL's
+///        removeNaNFromPointCloud, PassThrough, CropBox and transformPointCloud, without the copies
+///        between them: test/support/pcl_filter_chain.h is that PCL chain, the test reference); the
+///        optional voxel down-sampling is PCL's VoxelGrid. Buffers are reused across clouds.
 #include <cstddef>
 #include <algorithm>
 #include <cstdint>
@@ -86,7 +89,7 @@ class CloudFilter {
 
  private:
   CloudFilterConfig config_;
-  Cloud::Ptr finite_, ranged_, transformed_, cropped_;
+  Cloud::Ptr transformed_;  ///< input of the optional VoxelGrid
   std::vector<SelfCapsule> self_;
 };
 

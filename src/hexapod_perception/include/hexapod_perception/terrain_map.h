@@ -15,6 +15,7 @@
 /// the tests and the bench compare with (test/support/octomap_insertion.h), not part of this class.
 /// The crop to the kept box runs inside insert() or, with deferred_crop, in maintain() after the
 /// caller has published the grid (off the latency path).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -78,6 +79,7 @@ struct InsertStats {
   double insert_ms = 0.0;          ///< tree update [ms]
   double crop_ms = 0.0;            ///< crop + prune [ms] (0 if not cropped)
   std::size_t free_skipped = 0;    ///< misses skipped: voxel known clamped free (free_cache)
+  std::size_t hits_skipped = 0;    ///< hits that skipped the tree: voxel known clamped occupied (free_cache)
 };
 
 /// One occupied voxel in a column: its z key and its refined height (running mean of the cloud
@@ -90,8 +92,16 @@ struct ColumnCell {
 
 /// Occupied voxels by (kx, ky). An entry exists iff the voxel's leaf is occupied in the tree;
 /// TerrainMap keeps this invariant on every occupancy transition, crop and clear.
+///
+/// Storage: a direct-mapped table of 256 x 256 columns indexed by (kx mod 256, ky mod 256), each
+/// slot holding its full column key, plus an overflow hash map for a column whose slot is taken by
+/// another one. The bounded map keeps every live column within 2 (keep_half_size + crop_distance)
+/// / resolution + 2 cells (176 for the defaults) of each other in x and y, so there the overflow
+/// stays empty and a look-up is one array access (a hash look-up per cell cost 15 % of a cloud's
+/// insert + extract); a larger box or a map never cropped still works, through the overflow.
 class ColumnIndex {
  public:
+  ColumnIndex();
   static std::uint32_t columnKey(std::uint16_t kx, std::uint16_t ky) {
     return (static_cast<std::uint32_t>(kx) << 16) | ky;
   }
@@ -101,23 +111,45 @@ class ColumnIndex {
   void insertIfAbsent(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz, float z);
   void remove(std::uint16_t kx, std::uint16_t ky, std::uint16_t kz);
   /// nullptr if the column holds no occupied voxel.
-  const std::vector<ColumnCell>* column(std::uint16_t kx, std::uint16_t ky) const;
+  const std::vector<ColumnCell>* column(std::uint16_t kx, std::uint16_t ky) const {
+    const Slot& s = slots_[slotIndex(kx, ky)];
+    if (s.key == columnKey(kx, ky) && !s.cells.empty()) return &s.cells;
+    if (overflow_.empty()) return nullptr;
+    auto it = overflow_.find(columnKey(kx, ky));
+    return it == overflow_.end() ? nullptr : &it->second;
+  }
   /// Removes every column with kx outside [kx_min, kx_max] or ky outside [ky_min, ky_max].
   void cropXY(std::uint16_t kx_min, std::uint16_t kx_max, std::uint16_t ky_min, std::uint16_t ky_max);
-  void clear() { columns_.clear(); }
+  void clear();
   /// Calls f(kx, ky, cell) for every occupied voxel.
   template <typename F>
   void forEach(F&& f) const {
-    for (const auto& kv : columns_)
+    for (const Slot& s : slots_)
+      for (const ColumnCell& c : s.cells)
+        f(static_cast<std::uint16_t>(s.key >> 16), static_cast<std::uint16_t>(s.key & 0xffff), c);
+    for (const auto& kv : overflow_)
       for (const ColumnCell& c : kv.second)
         f(static_cast<std::uint16_t>(kv.first >> 16), static_cast<std::uint16_t>(kv.first & 0xffff), c);
   }
-  std::size_t numColumns() const { return columns_.size(); }
+  std::size_t numColumns() const { return used_ + overflow_.size(); }
   std::size_t numCells() const;
   std::size_t memoryBytes() const;
+  /// Columns held in the overflow map (0 while the live columns fit the table without aliasing).
+  std::size_t numOverflow() const { return overflow_.size(); }
 
  private:
-  std::unordered_map<std::uint32_t, std::vector<ColumnCell>> columns_;
+  struct Slot {
+    std::uint32_t key = 0;          ///< columnKey of the column in this slot (valid iff cells not empty)
+    std::vector<ColumnCell> cells;  ///< empty = free slot
+  };
+  static std::size_t slotIndex(std::uint16_t kx, std::uint16_t ky) {
+    return (static_cast<std::size_t>(kx & 255u) << 8) | (ky & 255u);
+  }
+  /// The cells of (kx, ky), created empty if absent (in its slot if free, else in the overflow).
+  std::vector<ColumnCell>& cellsFor(std::uint16_t kx, std::uint16_t ky);
+  std::vector<Slot> slots_;
+  std::size_t used_ = 0;  ///< slots holding a column
+  std::unordered_map<std::uint32_t, std::vector<ColumnCell>> overflow_;
 };
 
 /// octomap::OcTree with the two operations OctoMap lacks: a path-cached lazy leaf update for
@@ -220,27 +252,26 @@ class TerrainMap {
   };
   std::vector<Hit> hits_;
   std::vector<octomap::OcTreeKey> end_keys_;
-  // Clamped-free cache (free_cache): bit (kx mod 256, ky mod 256, kz mod 128); cleared on every
-  // crop and whenever the kept box moved away from free_bits_centre_ (insertClippedCarve), so no
-  // two keys alive in it share a bit.
+  // Clamped-free cache (free_cache): bit (kx mod 256, ky mod 256, kz mod 128). occ_bits_ is its
+  // twin for leaves clamped occupied (a hit on them would not change the tree: only the column's
+  // height is refined). Each x-, y- and z-slab of the index is owned by one key value
+  // (own_x_, own_y_, own_z_) and cleared when another claims it (claimSlabs); crop() releases the
+  // slabs of keys outside the kept box, clear() all of them.
   static constexpr std::size_t kFreeBitWords = (256u * 256u * 128u) / 64u;
+  static constexpr std::uint32_t kNoOwner = 0xffffffffu;
   std::vector<std::uint64_t> free_bits_;
-  Eigen::Vector3f free_bits_centre_{0.f, 0.f, 0.f};
+  std::vector<std::uint64_t> occ_bits_;
+  std::array<std::uint32_t, 256> own_x_, own_y_;
+  std::array<std::uint32_t, 128> own_z_;
+  void claimSlabs(const octomap::OcTreeKey& k);
   static std::size_t freeBitIndex(const octomap::OcTreeKey& k) {
     return (static_cast<std::size_t>(k[0] & 255u) << 15) | (static_cast<std::size_t>(k[1] & 255u) << 7) |
            (k[2] & 127u);
   }
-  bool freeBit(const octomap::OcTreeKey& k) const {
-    const std::size_t i = freeBitIndex(k);
-    return (free_bits_[i >> 6] >> (i & 63)) & 1u;
-  }
-  void setFreeBit(const octomap::OcTreeKey& k) {
-    const std::size_t i = freeBitIndex(k);
-    free_bits_[i >> 6] |= std::uint64_t{1} << (i & 63);
-  }
-  void clearFreeBit(const octomap::OcTreeKey& k) {
-    const std::size_t i = freeBitIndex(k);
-    free_bits_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+  static bool testBit(const std::vector<std::uint64_t>& bits, std::size_t i) { return (bits[i >> 6] >> (i & 63)) & 1u; }
+  static void setBit(std::vector<std::uint64_t>& bits, std::size_t i) { bits[i >> 6] |= std::uint64_t{1} << (i & 63); }
+  static void clearBit(std::vector<std::uint64_t>& bits, std::size_t i) {
+    bits[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
   }
   void clearFreeCache();
 };
