@@ -222,6 +222,10 @@ int main(int argc, char** argv) {
   hexapod_sim::CameraConfig cc;
   cc.width = o.width;
   cc.height = o.height;
+  // The simulator's camera as shipped (hexapod_sim/config/sim.yaml): sigma(z) = 1 mm + 2 mm z^2, 1 % dropouts.
+  cc.noise_sigma0 = 0.001;
+  cc.noise_sigma_quadratic = 0.002;
+  cc.dropout_probability = 0.01;
   cc.optical_frame = desc.camera_optical_frame.empty() ? cc.optical_frame : desc.camera_optical_frame;
   hexapod_sim::DepthCamera camera(cc);
   auto basePose = [&](double t) {
@@ -363,6 +367,23 @@ int main(int argc, char** argv) {
   spinner.stop();
 
   std::lock_guard<std::mutex> lock(mutex);
+  {
+    // Which clouds got no map, and the slowest ones (stderr, for the log).
+    std::fprintf(stderr, "anchors_player %s: no map for clouds:", o.pipeline.c_str());
+    int k = 0;
+    for (const auto& kv : published_ms) {
+      if (!latency_ms.count(kv.first)) std::fprintf(stderr, " %d", k);
+      ++k;
+    }
+    std::fprintf(stderr, "\nanchors_player %s: clouds over 20 ms:", o.pipeline.c_str());
+    k = 0;
+    for (const auto& kv : published_ms) {
+      auto it = latency_ms.find(kv.first);
+      if (it != latency_ms.end() && it->second > 20.0) std::fprintf(stderr, " %d (%.0f ms)", k, it->second);
+      ++k;
+    }
+    std::fprintf(stderr, "\n");
+  }
   std::vector<double> lat;
   for (const auto& kv : latency_ms) lat.push_back(kv.second);
   double se = 0.0;

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -71,8 +72,36 @@ Packed pack(const Cloud& c, const Eigen::Isometry3d& pose, const Eigen::Vector3d
 }
 
 /// `n` clouds 1 cm apart along x (the walk is played back and forth).
+const test::Scene& benchScene() {
+  static const test::Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  return scene;
+}
+
+/// RMSE [mm] of a grid's known cells against the scene's true height, leaving out the cells within
+/// two cells of a height step (where the truth at the centre and the map may be on either side).
+double rmseOffEdges(const ElevationGrid& g, std::size_t& cells) {
+  const test::Scene& scene = benchScene();
+  const double r = g.geometry.resolution;
+  double se = 0.0;
+  cells = 0;
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
+      const float h = g.elevation[g.geometry.index(i, j)];
+      if (!std::isfinite(h)) continue;
+      const double x = g.geometry.origin.x() + (i + 0.5) * r, y = g.geometry.origin.y() + (j + 0.5) * r;
+      const double t = scene.heightAt(x, y);
+      bool edge = false;
+      for (int a = -2; a <= 2 && !edge; ++a)
+        for (int b = -2; b <= 2 && !edge; ++b) edge = std::abs(scene.heightAt(x + a * r, y + b * r) - t) > 0.005;
+      if (edge) continue;
+      se += (h - t) * (h - t);
+      ++cells;
+    }
+  return cells ? 1e3 * std::sqrt(se / static_cast<double>(cells)) : 0.0;
+}
+
 std::vector<Packed> makeClouds(int width, int height, int n) {
-  const test::Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  const test::Scene& scene = benchScene();
   test::CameraModel cam;
   cam.width = width;
   cam.height = height;
@@ -232,6 +261,8 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
   StageTimes st;
   std::vector<double> latency;
   std::vector<double> pts;
+  std::vector<double> rmse;
+  std::size_t rmse_cells = 0;
   Cloud scratch;
   for (;;) {
     Item it;
@@ -246,6 +277,14 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
     processOne(*it.cloud, scratch, fusion, map, cfg, st, &out);
     pts.push_back(static_cast<double>(out));
     latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - it.released).count());
+    if (latency.size() % 20 == 0) {
+      // Accuracy of the published grid (outside the timed part).
+      ElevationGrid g;
+      buildElevationGrid(map, cfg.grid_config, cfg.edge_config, it.cloud->robot.cast<double>(), 0.0, g);
+      std::size_t n = 0;
+      rmse.push_back(rmseOffEdges(g, n));
+      rmse_cells = n;
+    }
     // Deferred maintenance, as the ElevationMapNodelet does after publishing.
     const double crop_ms = map.maintain(it.cloud->robot);
     if (crop_ms > 0.0) st.crop.push_back(crop_ms);
@@ -254,10 +293,10 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   const double cpu = 100.0 * (cpuSeconds() - cpu0) / wall;
   std::printf("BENCH perception.latency.%s median_ms=%.2f p95_ms=%.2f dropped=%zu clouds=%d dropped_pct=%.1f cpu_pct=%.0f "
-              "points_in=%zu points_out_median=%.0f carve_interleave=%d\n",
+              "points_in=%zu points_out_median=%.0f carve_interleave=%d rmse_mm=%.2f rmse_max_mm=%.2f rmse_cells=%zu\n",
               size, quantile(latency, 0.5), quantile(latency, 0.95), dropped, num_clouds,
               100.0 * static_cast<double>(dropped) / num_clouds, cpu, clouds.front().points, quantile(pts, 0.5),
-              interleave);
+              interleave, quantile(rmse, 0.5), quantile(rmse, 1.0), rmse_cells);
   std::printf("BENCH perception.stages.%s unpack_median_ms=%.2f filter_median_ms=%.2f filter_p95_ms=%.2f "
               "insert_median_ms=%.2f insert_p95_ms=%.2f crop_max_ms=%.2f grid_median_ms=%.2f total_p95_ms=%.2f "
               "cpu_median_ms=%.2f cpu_p95_ms=%.2f map_nodes=%zu map_mb=%.1f\n",

@@ -137,7 +137,9 @@ for size in 19k:160:120 76k:320:240; do
         >"$out/anchors_${pipeline}_$label.log" 2>&1 &
     else
       rosparam load "$em_cfg" /elevation_mapping
-      "$em" __name:=elevation_mapping >"$out/anchors_${pipeline}_$label.log" 2>&1 &
+      # Its devel space on top (pluginlib finds filters, grid_map through ROS_PACKAGE_PATH).
+      (set +u; source "$ws/devel/setup.bash" --extend; exec "$em" __name:=elevation_mapping) \
+        >"$out/anchors_${pipeline}_$label.log" 2>&1 &
     fi
     pipe=$!
     echo "[anchors] $pipeline at $label ($w x $h, $clouds clouds)" >&2
