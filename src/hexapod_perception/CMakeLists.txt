@@ -10,8 +10,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   hexapod_msgs hexapod_description std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs diagnostic_msgs
-  diagnostic_updater std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters
-  topic_tools tf2_msgs)
+  diagnostic_updater std_srvs roscpp roslib nodelet pluginlib tf2 tf2_ros tf2_eigen message_filters)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
@@ -75,6 +74,19 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(${PROJECT_NAME}_sim_rostest ${catkin_EXPORTED_TARGETS})
   add_rostest(test/perception_sim_noise.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
   add_rostest(test/perception_sim_standalone.test DEPENDENCIES ${PROJECT_NAME}_sim_rostest)
+
+  # make bench-anchors (src/launch_configs/scripts/bench_anchors.sh): the recorded walk played to one
+  # pipeline over ROS (ours or elevation_mapping); the simulator renders the clouds and the truth, so
+  # like the simulator rostest it is built with the tests (hexapod_sim is a test dependency only).
+  find_package(topic_tools REQUIRED)
+  find_package(tf2_msgs REQUIRED)
+  add_executable(${PROJECT_NAME}_anchors test/anchors_player.cpp)
+  target_include_directories(${PROJECT_NAME}_anchors BEFORE PRIVATE ${hexapod_sim_INCLUDE_DIRS} ${topic_tools_INCLUDE_DIRS}
+    ${tf2_msgs_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_anchors ${hexapod_sim_LIBRARIES} ${topic_tools_LIBRARIES} ${catkin_LIBRARIES}
+    Threads::Threads)
+  add_dependencies(${PROJECT_NAME}_anchors ${catkin_EXPORTED_TARGETS})
+  install(TARGETS ${PROJECT_NAME}_anchors RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 add_executable(${PROJECT_NAME}_bench bench/perception_bench.cpp)
@@ -84,12 +96,4 @@ target_link_libraries(${PROJECT_NAME}_bench ${PROJECT_NAME}_core ${catkin_LIBRAR
 add_dependencies(${PROJECT_NAME}_bench ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# make bench-anchors (src/launch_configs/scripts/bench_anchors.sh): the recorded walk played to one
-# pipeline over ROS (ours or elevation_mapping); the simulator renders the clouds and the truth.
-find_package(hexapod_sim REQUIRED)
-add_executable(${PROJECT_NAME}_anchors bench/anchors_player.cpp)
-target_include_directories(${PROJECT_NAME}_anchors BEFORE PRIVATE ${hexapod_sim_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_anchors ${hexapod_sim_LIBRARIES} ${catkin_LIBRARIES} Threads::Threads)
-add_dependencies(${PROJECT_NAME}_anchors ${catkin_EXPORTED_TARGETS})
-install(TARGETS ${PROJECT_NAME}_anchors RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES bench/elevation_mapping_hexapod.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)

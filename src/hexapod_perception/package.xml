@@ -29,13 +29,13 @@
   <depend>eigen</depend>
   <depend>octomap</depend>
   <depend>libpcl-all-dev</depend>
-  <!-- hexapod_perception_anchors (make bench-anchors): the simulator renders the clouds and the truth -->
-  <build_depend>hexapod_sim</build_depend>
-  <build_depend>topic_tools</build_depend>
-  <build_depend>tf2_msgs</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>hexapod_sim</test_depend>
   <test_depend>robot_state_publisher</test_depend>
+  <!-- hexapod_perception_anchors (test/anchors_player.cpp, make bench-anchors) -->
+  <test_depend>topic_tools</test_depend>
+  <test_depend>tf2_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -5,7 +5,7 @@
 #    message_logger, filters) into build/anchors/ (a catkin workspace of its own, -j1, Release), from the
 #    source archives in ../shared/anchors/ when that folder exists, otherwise by cloning the same commits.
 #    Third-party code: never copied into src/.
-# 2. Runs hexapod_perception_anchors (hexapod_perception/bench/anchors_player.cpp): it renders the same
+# 2. Runs hexapod_perception_anchors (hexapod_perception/test/anchors_player.cpp): it renders the same
 #    walk over the strips for both pipelines (160 x 120 = 19k and 320 x 240 = 76k points, 30 Hz, TF
 #    50 ms ahead), plays it to our ElevationMappingNodelet and to elevation_mapping one pipeline at a
 #    time through a roscore of its own, and prints
