@@ -58,9 +58,12 @@ FilterCounts CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& map_T_
     ++finite;
     if (p.z < zmin || p.z > zmax) continue;
     ++in_range;
-    const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
-    const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
-    const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
+    // Summed in the order of PCL's SSE transformPointCloud, so the coordinates are bit-identical to
+    // the PCL chain's: a surface lying on a voxel boundary (a floor at z = 0) would otherwise have
+    // its points change voxel with the rounding.
+    const float x = m(0, 0) * p.x + (m(0, 1) * p.y + (m(0, 2) * p.z + m(0, 3)));
+    const float y = m(1, 0) * p.x + (m(1, 1) * p.y + (m(1, 2) * p.z + m(1, 3)));
+    const float z = m(2, 0) * p.x + (m(2, 1) * p.y + (m(2, 2) * p.z + m(2, 3)));
     if (x < bx0 || y < by0 || z < bz0 || x > bx1 || y > by1 || z > bz1) continue;
     ++in_region;
     if (self && x >= lo.x() && y >= lo.y() && z >= lo.z() && x <= hi.x() && y <= hi.y() && z <= hi.z()) {

@@ -278,7 +278,7 @@ TEST(CloudFilter, SelfFilterRemovesPointsOnTheLegsOnly) {
 }
 
 // The one-pass filter against the PCL chain it replaces (test/support/pcl_filter_chain.h): the same
-// points kept, in the same order, at the same coordinates (to float rounding of the transform), and
+// points kept, in the same order, at bit-identical coordinates (the transform sums in PCL's order), and
 // the same counts per stage, on a rendered cloud with NaN, out-of-range, out-of-box and leg points.
 TEST(CloudFilter, OnePassMatchesThePclChain) {
   CloudFilterConfig fc;
@@ -321,10 +321,10 @@ TEST(CloudFilter, OnePassMatchesThePclChain) {
   std::size_t j = 0, matched = 0;
   for (std::size_t i = 0; i < a.size() && j < b.size(); ++i) {
     // Walk both in order; skip a border point present in only one of them.
-    while (j < b.size() && (a[i].getVector3fMap() - b[j].getVector3fMap()).norm() > 1e-5f &&
-           (j + 1 < b.size()) && (a[i].getVector3fMap() - b[j + 1].getVector3fMap()).norm() <= 1e-5f)
+    while (j < b.size() && (a[i].getVector3fMap() - b[j].getVector3fMap()).norm() > 0.f &&
+           (j + 1 < b.size()) && (a[i].getVector3fMap() - b[j + 1].getVector3fMap()).norm() <= 0.f)
       ++j;
-    if ((a[i].getVector3fMap() - b[j].getVector3fMap()).norm() <= 1e-5f) {
+    if (a[i].getVector3fMap() == b[j].getVector3fMap()) {
       ++matched;
       ++j;
     }

@@ -6,8 +6,9 @@
 ///        capsules in the map frame), voxel down-sampling at the map resolution.
 ///        The stages up to the self-filter run in one pass over the points (the semantics of PCL's
 ///        removeNaNFromPointCloud, PassThrough, CropBox and transformPointCloud, without the copies
-///        between them: test/support/pcl_filter_chain.h is that PCL chain, the test reference); the
-///        optional voxel down-sampling is PCL's VoxelGrid. Buffers are reused across clouds.
+///        between them, coordinates bit-identical: test/support/pcl_filter_chain.h is that PCL chain,
+///        the test reference); the optional voxel down-sampling is PCL's VoxelGrid. Buffers are
+///        reused across clouds.
 #include <cstddef>
 #include <algorithm>
 #include <cstdint>
