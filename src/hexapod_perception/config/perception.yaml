@@ -33,7 +33,7 @@ terrain_map:
   carve_free_space: true
   merge_stop_voxels: 8         # stop a ray after 8 voxels already carved by others (98 % of the voxels, 44 % of the steps)
   carve_interleave: 2          # rays of every 2nd hit voxel per cloud, alternating (1 = all; bench: docs/perception.md)
-  free_cache: true             # skip misses on voxels known clamped free (exact, 1 MB bit set)
+  free_cache: true             # skip misses on voxels known clamped free, hits on voxels clamped occupied (exact, 2 x 1 MB bit sets)
   max_range: 4.0        # [m]
   keep_half_size: 1.5   # [m] map kept in x-y around base_link
   band_min: -0.5        # [m] relative to base_link
