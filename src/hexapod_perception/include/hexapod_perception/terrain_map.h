@@ -49,9 +49,10 @@ struct TerrainMapConfig {
   /// n clouds together carve what one cloud carving every ray would; hits are always inserted).
   /// 1 = every ray of every cloud.
   int carve_interleave = 1;
-  /// remember (one bit per voxel, 1 MB) which leaves are clamped free, and
-  /// skip their miss updates (which would not change them) without descending the tree. Exact:
-  /// the bit is cleared by any hit on the voxel, by crop() and clear(). false = always descend.
+  /// remember (one bit per voxel, 1 MB each) which leaves are clamped free and which clamped
+  /// occupied, and skip the tree for their misses resp. hits (which would not change them; a hit
+  /// still refines the column's height). Exact: a bit is cleared by any update the other way, and
+  /// for the voxels crop() deletes and clear(). false = always descend.
   bool free_cache = true;
   double max_range = 4.0;    ///< rays longer than this are not carved [m]
   double keep_half_size = 1.5;  ///< half edge of the x-y box kept around the robot [m]; covers the
