@@ -33,6 +33,9 @@
   <test_depend>rostest</test_depend>
   <test_depend>hexapod_sim</test_depend>
   <test_depend>robot_state_publisher</test_depend>
+  <!-- hexapod_perception_anchors (test/anchors_player.cpp, make bench-anchors) -->
+  <test_depend>topic_tools</test_depend>
+  <test_depend>tf2_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -71,8 +72,36 @@ Packed pack(const Cloud& c, const Eigen::Isometry3d& pose, const Eigen::Vector3d
 }
 
 /// `n` clouds 1 cm apart along x (the walk is played back and forth).
+const test::Scene& benchScene() {
+  static const test::Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  return scene;
+}
+
+/// RMSE [mm] of a grid's known cells against the scene's true height, leaving out the cells within
+/// two cells of a height step (where the truth at the centre and the map may be on either side).
+double rmseOffEdges(const ElevationGrid& g, std::size_t& cells) {
+  const test::Scene& scene = benchScene();
+  const double r = g.geometry.resolution;
+  double se = 0.0;
+  cells = 0;
+  for (int i = 0; i < g.geometry.rows; ++i)
+    for (int j = 0; j < g.geometry.cols; ++j) {
+      const float h = g.elevation[g.geometry.index(i, j)];
+      if (!std::isfinite(h)) continue;
+      const double x = g.geometry.origin.x() + (i + 0.5) * r, y = g.geometry.origin.y() + (j + 0.5) * r;
+      const double t = scene.heightAt(x, y);
+      bool edge = false;
+      for (int a = -2; a <= 2 && !edge; ++a)
+        for (int b = -2; b <= 2 && !edge; ++b) edge = std::abs(scene.heightAt(x + a * r, y + b * r) - t) > 0.005;
+      if (edge) continue;
+      se += (h - t) * (h - t);
+      ++cells;
+    }
+  return cells ? 1e3 * std::sqrt(se / static_cast<double>(cells)) : 0.0;
+}
+
 std::vector<Packed> makeClouds(int width, int height, int n) {
-  const test::Scene scene = test::stripsScene(0.5, 0.4, 3.0);
+  const test::Scene& scene = benchScene();
   test::CameraModel cam;
   cam.width = width;
   cam.height = height;
@@ -104,6 +133,7 @@ struct Pipeline {
 
 struct StageTimes {
   std::vector<double> unpack, filter, insert, crop, grid, total, cpu;
+  std::vector<double> hits, free, skipped, steps, hits_skipped;  ///< InsertStats per cloud
 };
 /// CPU time of the calling thread [ms] (separates the work from waiting for a core on a shared machine).
 double threadCpuMs() {
@@ -135,6 +165,11 @@ double processOne(const Packed& p, Cloud& scratch, CloudFusion& fusion, TerrainM
   st.grid.push_back(ms(t2, t3));
   st.total.push_back(ms(t0, t3));
   st.cpu.push_back(threadCpuMs() - c0);
+  st.hits.push_back(static_cast<double>(fs.insert.occupied_voxels));
+  st.free.push_back(static_cast<double>(fs.insert.free_voxels));
+  st.skipped.push_back(static_cast<double>(fs.insert.free_skipped));
+  st.steps.push_back(static_cast<double>(fs.insert.ray_steps));
+  st.hits_skipped.push_back(static_cast<double>(fs.insert.hits_skipped));
   if (points_out) *points_out = fs.counts.output;
   return ms(t0, t3) + (msg_e.empty() && msg_d.empty() ? 1.0 : 0.0);
 }
@@ -226,6 +261,8 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
   StageTimes st;
   std::vector<double> latency;
   std::vector<double> pts;
+  std::vector<double> rmse;
+  std::size_t rmse_cells = 0;
   Cloud scratch;
   for (;;) {
     Item it;
@@ -240,6 +277,14 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
     processOne(*it.cloud, scratch, fusion, map, cfg, st, &out);
     pts.push_back(static_cast<double>(out));
     latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - it.released).count());
+    if (latency.size() % 20 == 0) {
+      // Accuracy of the published grid (outside the timed part).
+      ElevationGrid g;
+      buildElevationGrid(map, cfg.grid_config, cfg.edge_config, it.cloud->robot.cast<double>(), 0.0, g);
+      std::size_t n = 0;
+      rmse.push_back(rmseOffEdges(g, n));
+      rmse_cells = n;
+    }
     // Deferred maintenance, as the ElevationMapNodelet does after publishing.
     const double crop_ms = map.maintain(it.cloud->robot);
     if (crop_ms > 0.0) st.crop.push_back(crop_ms);
@@ -248,10 +293,10 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   const double cpu = 100.0 * (cpuSeconds() - cpu0) / wall;
   std::printf("BENCH perception.latency.%s median_ms=%.2f p95_ms=%.2f dropped=%zu clouds=%d dropped_pct=%.1f cpu_pct=%.0f "
-              "points_in=%zu points_out_median=%.0f carve_interleave=%d\n",
+              "points_in=%zu points_out_median=%.0f carve_interleave=%d rmse_mm=%.2f rmse_max_mm=%.2f rmse_cells=%zu\n",
               size, quantile(latency, 0.5), quantile(latency, 0.95), dropped, num_clouds,
               100.0 * static_cast<double>(dropped) / num_clouds, cpu, clouds.front().points, quantile(pts, 0.5),
-              interleave);
+              interleave, quantile(rmse, 0.5), quantile(rmse, 1.0), rmse_cells);
   std::printf("BENCH perception.stages.%s unpack_median_ms=%.2f filter_median_ms=%.2f filter_p95_ms=%.2f "
               "insert_median_ms=%.2f insert_p95_ms=%.2f crop_max_ms=%.2f grid_median_ms=%.2f total_p95_ms=%.2f "
               "cpu_median_ms=%.2f cpu_p95_ms=%.2f map_nodes=%zu map_mb=%.1f\n",
@@ -259,6 +304,8 @@ void realTime(const char* size, const std::vector<Packed>& clouds, int num_cloud
               quantile(st.insert, 0.5), quantile(st.insert, 0.95), quantile(st.crop, 1.0), quantile(st.grid, 0.5),
               quantile(st.total, 0.95), quantile(st.cpu, 0.5), quantile(st.cpu, 0.95), map.tree().size(),
               map.memoryBytes() / 1e6);
+  std::printf("# %s: per cloud (median) %.0f hit voxels (%.0f clamped occupied: tree skipped), %.0f free voxels of which %.0f skipped (clamped free), %.0f ray steps\n",
+              size, quantile(st.hits, 0.5), quantile(st.hits_skipped, 0.5), quantile(st.free, 0.5), quantile(st.skipped, 0.5), quantile(st.steps, 0.5));
   const std::size_t worst = static_cast<std::size_t>(std::max_element(latency.begin(), latency.end()) - latency.begin());
   std::printf("# %s: max latency %.1f ms at processed cloud %zu (total %.1f ms, insert %.1f ms); drops at releases:",
               size, latency[worst], worst, st.total[worst], st.insert[worst]);
