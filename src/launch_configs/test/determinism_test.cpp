@@ -11,7 +11,7 @@ std::string terrain() { return launch_configs_test::simShare() + "/config/terrai
 
 TEST(DeterministicMode, TheSameRunTwiceGivesTheSameResult) {
   const std::string args = "blind:=false terrain:=" + terrain() + " distance:=1.5 sensor_seed:=4";
-  nlohmann::json a = runDeterministic("a", args), b = runDeterministic("b", args);
+  nlohmann::json a = runDeterministic("a", args, "determinism"), b = runDeterministic("b", args, "determinism");
   ASSERT_TRUE(a.contains("wall") && b.contains("wall"));
   EXPECT_EQ(a.value("clock", ""), "sim");
   EXPECT_EQ(a.value("result", ""), "completed");

@@ -14,10 +14,12 @@
 
 namespace launch_configs_test {
 
-inline nlohmann::json runDeterministic(const std::string& label, const std::string& args) {
-  const std::string out = "/tmp/launch_configs_" + std::to_string(getpid()) + "_" + label + ".json";
+/// `tag` names the output file (and the master port); `label` the run (the JSON's "label"; default: the tag).
+inline nlohmann::json runDeterministic(const std::string& tag, const std::string& args, std::string label = "") {
+  if (label.empty()) label = tag;
+  const std::string out = "/tmp/launch_configs_" + std::to_string(getpid()) + "_" + tag + ".json";
   std::remove(out.c_str());
-  std::size_t h = std::hash<std::string>()(label);
+  const std::size_t h = std::hash<std::string>()(tag);
   const int port = 21000 + static_cast<int>((static_cast<std::size_t>(getpid()) * 7 + h) % 20000);
   const std::string cmd = "ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) +
                           " ROS_HOSTNAME=127.0.0.1 timeout 300 roslaunch -p " + std::to_string(port) +
