@@ -704,6 +704,7 @@ def main(argv=None):
 
     if args.demo:
         args.seeds = 1
+        args.clock = "wall"  # both runs on the ROS stack: the snapshot run needs it, and one clock compares fairly
         args.terrain = args.terrain or suite_paper(args)[0][1]
         paths = []
         for mode, snapshots in (("optimised", 4), ("blind", None)):
