@@ -59,6 +59,16 @@ TEST(GaitScheduler, TripodPhasesFollowTheTimeline) {
   EXPECT_EQ(g.stepCount(), 5u);
 }
 
+/// Walks `g` through tripod A's first swing (0.3 s at 1 kHz), A's legs landing as their swing ends.
+static void walkThroughFirstSwing(GaitScheduler& g, double dt) {
+  g.setWalking(true);
+  std::vector<bool> landed(6, true);
+  for (int k = 0; k < 300; ++k) {
+    for (int i : kA) landed[i] = !g.isSwing(i);
+    g.update(dt, landed);
+  }
+}
+
 TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
   GaitScheduler::Config c = tripodConfig();
   c.swing_duration = 0.3;
@@ -66,13 +76,9 @@ TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
   c.max_touchdown_wait = 0.1;
   c.hold_after_wait = false;  // the wait alone (the safe hold is tested below)
   GaitScheduler g(c, 6);
-  g.setWalking(true);
-  std::vector<bool> landed(6, true);
   const double dt = 0.001;
-  for (int k = 0; k < 300; ++k) {
-    for (int i : kA) landed[i] = !g.isSwing(i);
-    g.update(dt, landed);
-  }
+  walkThroughFirstSwing(g, dt);
+  std::vector<bool> landed;
   // A's scheduled swing ended at 0.3 s; keep one A leg "in the air": B must not lift for 0.1 s.
   landed = std::vector<bool>(6, true);
   landed[kA[1]] = false;
@@ -100,13 +106,9 @@ TEST(GaitScheduler, SafeHoldPastTheWaitUntilTheLegLands) {
   c.max_touchdown_wait = 0.1;
   ASSERT_TRUE(c.hold_after_wait);  // the default
   GaitScheduler g(c, 6);
-  g.setWalking(true);
-  std::vector<bool> landed(6, true);
   const double dt = 0.001;
-  for (int k = 0; k < 300; ++k) {
-    for (int i : kA) landed[i] = !g.isSwing(i);
-    g.update(dt, landed);
-  }
+  walkThroughFirstSwing(g, dt);
+  std::vector<bool> landed;
   // One A leg never finds ground: B does not lift within the wait, nor after it (2 s); the hold is counted once.
   landed = std::vector<bool>(6, true);
   landed[kA[1]] = false;
