@@ -60,6 +60,13 @@ TEST(GaitScheduler, TripodPhasesFollowTheTimeline) {
 }
 
 /// Walks `g` through tripod A's first swing (0.3 s at 1 kHz), A's legs landing as their swing ends.
+/// Every foot down but the second leg of tripod A.
+static std::vector<bool> oneALegInTheAir() {
+  std::vector<bool> landed(6, true);
+  landed[kA[1]] = false;
+  return landed;
+}
+
 static void walkThroughFirstSwing(GaitScheduler& g, double dt) {
   g.setWalking(true);
   std::vector<bool> landed(6, true);
@@ -78,10 +85,8 @@ TEST(GaitScheduler, NextTripodWaitsForTouchdownAtMostMaxWait) {
   GaitScheduler g(c, 6);
   const double dt = 0.001;
   walkThroughFirstSwing(g, dt);
-  std::vector<bool> landed;
   // A's scheduled swing ended at 0.3 s; keep one A leg "in the air": B must not lift for 0.1 s.
-  landed = std::vector<bool>(6, true);
-  landed[kA[1]] = false;
+  const std::vector<bool> landed = oneALegInTheAir();
   int held = 0;
   for (int k = 0; k < 200 && !g.isSwing(kB[0]); ++k) {
     g.update(dt, landed);
@@ -108,10 +113,8 @@ TEST(GaitScheduler, SafeHoldPastTheWaitUntilTheLegLands) {
   GaitScheduler g(c, 6);
   const double dt = 0.001;
   walkThroughFirstSwing(g, dt);
-  std::vector<bool> landed;
   // One A leg never finds ground: B does not lift within the wait, nor after it (2 s); the hold is counted once.
-  landed = std::vector<bool>(6, true);
-  landed[kA[1]] = false;
+  std::vector<bool> landed = oneALegInTheAir();
   int k = 0;
   for (; k < 2000; ++k) {
     g.update(dt, landed);

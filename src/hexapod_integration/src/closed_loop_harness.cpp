@@ -227,8 +227,11 @@ Result run(const hexapod_description::RobotDescription& robot, const Scenario& s
         slip[i] = st2.feet[i].slip_speed;
         cpoint[i] = st2.feet[i].point;
       }
-      const bool recording = commanding && st2.time <= std::max(t_stop, t_cmd1) + 0.5;
-      metrics.update(st2.time, contact, slip, cpoint, st2.base_position, st2.base_orientation, recording);
+      // With a driver the experimenter keeps its own metrics (walk_run.cpp): no second set on the 1 kHz loop.
+      if (!s.driver) {
+        const bool recording = commanding && st2.time <= std::max(t_stop, t_cmd1) + 0.5;
+        metrics.update(st2.time, contact, slip, cpoint, st2.base_position, st2.base_orientation, recording);
+      }
       if (st2.time >= stand_window0 && st2.time < t_cmd0) {
         const double zt = ctrl.bodyTarget().position.z();
         res.height_err_max = std::max(res.height_err_max, std::abs(st2.base_position.z() - zt));
